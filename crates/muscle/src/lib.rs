@@ -41,11 +41,15 @@
 //! ```
 
 pub mod curves;
+pub mod ehtm;
 pub mod error;
 pub mod mat156;
 pub mod model;
 pub mod params;
+pub mod registry;
 pub mod stepping;
+pub mod vexat;
 
 pub use error::{ModelError, ParamError, TrajectoryError};
 pub use model::{Control, MuscleInput, MuscleModel, MuscleOutput};
+pub use registry::{Initialization, ModelKind, ModelOptions, build_model};

@@ -52,10 +52,12 @@ impl ParameterFile {
     /// Parses `text` as the contents of the file `path` (used in messages).
     pub fn parse(text: &str, path: impl Into<PathBuf>) -> Result<Self, ParamError> {
         let path = path.into();
-        let root: toml::Table = text.parse().map_err(|e: toml::de::Error| ParamError::Syntax {
-            file: path.clone(),
-            message: one_line(&e.to_string()),
-        })?;
+        let root: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| ParamError::Syntax {
+                file: path.clone(),
+                message: one_line(&e.to_string()),
+            })?;
         let file = Self { path, root };
         let mut top = TableReader::new(&file.path, "", &file.root);
         top.string("description")?;
@@ -260,8 +262,8 @@ impl<'a> TableReader<'a> {
         let mut numbers = Vec::with_capacity(array.len());
         for (i, element) in array.iter().enumerate() {
             let indexed = format!("{field}[{i}]");
-            let number = as_number(element)
-                .ok_or_else(|| self.wrong_type(&indexed, element, "a number"))?;
+            let number =
+                as_number(element).ok_or_else(|| self.wrong_type(&indexed, element, "a number"))?;
             if !bounds.contains(number) {
                 return Err(self.out_of_range(&indexed, number, bounds.describe()));
             }
@@ -305,7 +307,11 @@ impl<'a> TableReader<'a> {
             return Err(curve.length_error(x_field, x.len(), "at least 2".to_string()));
         }
         if y.len() != x.len() {
-            return Err(curve.length_error(y_field, y.len(), format!("{} (as `{x_field}`)", x.len())));
+            return Err(curve.length_error(
+                y_field,
+                y.len(),
+                format!("{} (as `{x_field}`)", x.len()),
+            ));
         }
         match LinearCurve::new(x, y) {
             Ok(c) => Ok(c),
@@ -410,7 +416,10 @@ mod tests {
 
     #[test]
     fn number_checks() {
-        let f = file(&format!("{HEAD}[mat156]\na = 1\nb = -2.0\nc = nan\nd = \"x\"\n")).unwrap();
+        let f = file(&format!(
+            "{HEAD}[mat156]\na = 1\nb = -2.0\nc = nan\nd = \"x\"\n"
+        ))
+        .unwrap();
         let mut t = f.model_table("mat156").unwrap();
         assert_eq!(t.number("a", Bounds::Positive).unwrap(), 1.0);
         assert_eq!(

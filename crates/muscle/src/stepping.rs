@@ -59,7 +59,10 @@ impl Trajectory {
         if n < 2 {
             return Err(TrajectoryError::TooFewSamples { found: n });
         }
-        for (column, len) in [("path_length_m", path_length_m.len()), (control_kind.column_name(), control.len())] {
+        for (column, len) in [
+            ("path_length_m", path_length_m.len()),
+            (control_kind.column_name(), control.len()),
+        ] {
             if len != n {
                 return Err(TrajectoryError::Length {
                     column,
@@ -93,7 +96,11 @@ impl Trajectory {
                 ));
             }
             if !(0.0..=1.0).contains(&control[i]) {
-                return Err(invalid(control_kind.column_name(), control[i], "must lie in [0, 1]"));
+                return Err(invalid(
+                    control_kind.column_name(),
+                    control[i],
+                    "must lie in [0, 1]",
+                ));
             }
         }
         let path_length_m = LinearCurve::new(time_s.clone(), path_length_m)
@@ -265,7 +272,12 @@ mod tests {
         .unwrap();
         assert!((ok.path_length_m(0.5) - 0.055).abs() < 1e-15);
         assert_eq!(
-            Trajectory::new(vec![0.0, 0.0], vec![0.05; 2], vec![0.0; 2], ControlKind::Activation),
+            Trajectory::new(
+                vec![0.0, 0.0],
+                vec![0.05; 2],
+                vec![0.0; 2],
+                ControlKind::Activation
+            ),
             Err(TrajectoryError::TimeNotIncreasing {
                 index: 1,
                 value: 0.0,
@@ -273,19 +285,42 @@ mod tests {
             })
         );
         assert!(matches!(
-            Trajectory::new(vec![0.0, 1.0], vec![0.05, -0.01], vec![0.0; 2], ControlKind::Activation),
-            Err(TrajectoryError::InvalidValue { index: 1, column: "path_length_m", .. })
+            Trajectory::new(
+                vec![0.0, 1.0],
+                vec![0.05, -0.01],
+                vec![0.0; 2],
+                ControlKind::Activation
+            ),
+            Err(TrajectoryError::InvalidValue {
+                index: 1,
+                column: "path_length_m",
+                ..
+            })
         ));
         assert!(matches!(
-            Trajectory::new(vec![0.0, 1.0], vec![0.05; 2], vec![0.0, 1.5], ControlKind::Excitation),
-            Err(TrajectoryError::InvalidValue { index: 1, column: "excitation", .. })
+            Trajectory::new(
+                vec![0.0, 1.0],
+                vec![0.05; 2],
+                vec![0.0, 1.5],
+                ControlKind::Excitation
+            ),
+            Err(TrajectoryError::InvalidValue {
+                index: 1,
+                column: "excitation",
+                ..
+            })
         ));
     }
 
     #[test]
     fn step_count_covers_the_span() {
-        let t = Trajectory::new(vec![0.0, 0.3], vec![0.05; 2], vec![0.0; 2], ControlKind::Activation)
-            .unwrap();
+        let t = Trajectory::new(
+            vec![0.0, 0.3],
+            vec![0.05; 2],
+            vec![0.0; 2],
+            ControlKind::Activation,
+        )
+        .unwrap();
         let s = ReferenceStepping::new(1e-4, 10).unwrap();
         // 0.3/1e-4 = 2999.9999999999995 in f64: still 3000 steps.
         assert_eq!(s.last_step(&t), 3000);

@@ -50,13 +50,41 @@ fn force(p: &Mat156Params, length_m: f64, velocity_m_per_s: f64, activation: f64
 fn e4_curve_values() {
     // E.4, both variants, compared to the printed digits.
     for (variant, ssp1, lambda, svs_l, ssp_l) in [
-        ("hl1997", "0.431625685627", "0.756496221", "0.852125303203", "0.021604102259"),
-        ("hl2002", "0.060539725869", "0.931477476", "0.975425487100", "0.022821573536"),
-        ("k3", "0.060539725869", "0.931477476", "0.975425487100", "0.022821573536"),
-        ("k12", "0.060539725869", "0.931477476", "0.975425487100", "0.022821573536"),
+        (
+            "hl1997",
+            "0.431625685627",
+            "0.756496221",
+            "0.852125303203",
+            "0.021604102259",
+        ),
+        (
+            "hl2002",
+            "0.060539725869",
+            "0.931477476",
+            "0.975425487100",
+            "0.022821573536",
+        ),
+        (
+            "k3",
+            "0.060539725869",
+            "0.931477476",
+            "0.975425487100",
+            "0.022821573536",
+        ),
+        (
+            "k12",
+            "0.060539725869",
+            "0.931477476",
+            "0.975425487100",
+            "0.022821573536",
+        ),
     ] {
         let p = params(variant);
-        assert_printed(p.active_force_length.evaluate(1.0), "0.999077883045", "SVS(1)");
+        assert_printed(
+            p.active_force_length.evaluate(1.0),
+            "0.999077883045",
+            "SVS(1)",
+        );
         assert_printed(p.passive_force_length.evaluate(1.0), ssp1, "SSP(1)");
         assert_printed(p.force_velocity.evaluate(0.0), "1.000110311235", "SVR(0)");
         let l = p.initial_path_length_m / p.optimal_length_along_tendon_m;
@@ -73,7 +101,12 @@ fn e4_hand_check_of_the_interpolation() {
     let (x1, y1) = (1.014892084138524, 0.993765367361540);
     let by_hand = y0 + (y1 - y0) * (1.0 - x0) / (x1 - x0);
     let p = params("hl2002");
-    assert_close(p.active_force_length.evaluate(1.0), by_hand, 1e-15, "SVS(1) by hand");
+    assert_close(
+        p.active_force_length.evaluate(1.0),
+        by_hand,
+        1e-15,
+        "SVS(1) by hand",
+    );
 }
 
 #[test]
@@ -118,7 +151,11 @@ fn e4_forces() {
             .unwrap();
             let names = m.diagnostic_names();
             let get = |name: &str| m.diagnostics()[names.iter().position(|n| *n == name).unwrap()];
-            assert_printed(get("normalized_strain_rate"), rate, "normalised strain rate");
+            assert_printed(
+                get("normalized_strain_rate"),
+                rate,
+                "normalised strain rate",
+            );
             assert_printed(get("force_velocity_multiplier"), svr, "SVR");
         }
     }
@@ -131,7 +168,11 @@ fn e4_resampled_curves() {
     for (variant, expected) in [("hl1997", "58.9085"), ("hl2002", "23.4543")] {
         let p = params(variant).with_resampled_curves(100);
         let l_ref = p.optimal_length_along_tendon_m;
-        assert_printed(force(&p, l_ref, 0.0, 1.0), expected, "resampled F at lambda = 1");
+        assert_printed(
+            force(&p, l_ref, 0.0, 1.0),
+            expected,
+            "resampled F at lambda = 1",
+        );
     }
 }
 
@@ -150,8 +191,13 @@ fn force_velocity_trial(len0: f64, ramp_start: f64, ramp_time: f64, act: f64) ->
     };
     // The stimulation table (0, 0), (0.341, 0), (0.342, act), (4.1, act) on the same time grid
     // as the path: insert its corners into the path's samples.
-    let path = Trajectory::new(time.clone(), length.clone(), vec![0.0; time.len()], ControlKind::Activation)
-        .unwrap();
+    let path = Trajectory::new(
+        time.clone(),
+        length.clone(),
+        vec![0.0; time.len()],
+        ControlKind::Activation,
+    )
+    .unwrap();
     let mut samples: Vec<(f64, f64, f64)> = vec![
         (0.0, path.path_length_m(0.0), 0.0),
         (0.341, path.path_length_m(0.341), 0.0),

@@ -1,1 +1,132 @@
-fn main() {}
+//! `musclebench`: drive the muscle models from the command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use muscle::{Initialization, ModelKind, ModelOptions};
+use musclebench::simulate::{SimulateOptions, simulate};
+
+#[derive(Parser)]
+#[command(
+    name = "musclebench",
+    version,
+    about = "Muscle models of the cat-soleus benchmark"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Drive one muscle with a prescribed path length and activation or excitation history.
+    Simulate {
+        /// The model.
+        #[arg(long, value_enum)]
+        model: Model,
+        /// Parameter file holding the model's table (e.g. models/catsoleus/hl2002.toml).
+        #[arg(long)]
+        params: PathBuf,
+        /// Input CSV: time_s, path_length_m and either activation or excitation.
+        #[arg(long)]
+        input: PathBuf,
+        /// Output CSV: time, inputs, activation, force and the model's states.
+        #[arg(long)]
+        out: PathBuf,
+        /// Time step in seconds [default: the model's reference step].
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Write every N-th step [default: round(0.001 s / dt), i.e. 1 kHz].
+        #[arg(long)]
+        every: Option<usize>,
+        /// Resample the control column at N evenly spaced times first, as LS-DYNA does with
+        /// the curves a material reads (the benchmark decks: 100) [default: off].
+        #[arg(long)]
+        resample: Option<usize>,
+        /// Start-up behaviour: as the original binary behaves, or as intended (VEXAT only).
+        #[arg(long, value_enum, default_value_t = Init::AsCompiled)]
+        init: Init,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Model {
+    Mat156,
+    Ehtm,
+    Vexat,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Init {
+    AsCompiled,
+    Intended,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            let mut message = error.to_string();
+            let mut source = error.source();
+            while let Some(cause) = source {
+                let text = cause.to_string();
+                if !message.contains(&text) {
+                    message.push_str(": ");
+                    message.push_str(&text);
+                }
+                source = cause.source();
+            }
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+    match cli.command {
+        Command::Simulate {
+            model,
+            params,
+            input,
+            out,
+            dt,
+            every,
+            resample,
+            init,
+        } => {
+            let model = match model {
+                Model::Mat156 => ModelKind::Mat156,
+                Model::Ehtm => ModelKind::Ehtm,
+                Model::Vexat => ModelKind::Vexat,
+            };
+            let initialization = match init {
+                Init::AsCompiled => Initialization::AsCompiled,
+                Init::Intended => Initialization::Intended,
+            };
+            let summary = simulate(&SimulateOptions {
+                model,
+                params,
+                input,
+                out: out.clone(),
+                dt_s: dt,
+                every,
+                resample,
+                model_options: ModelOptions { initialization },
+            })?;
+            let peak = summary.peak_force.map_or_else(
+                || "no force computed".to_string(),
+                |(f, t)| format!("peak force {f:.6} N at t = {t:.4} s"),
+            );
+            println!(
+                "{model}: {} steps of {} s, {} rows written to {}; {peak}",
+                summary.steps,
+                summary.dt_s,
+                summary.rows,
+                out.display()
+            );
+            Ok(())
+        }
+    }
+}

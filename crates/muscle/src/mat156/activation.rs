@@ -35,8 +35,8 @@ impl ActivationFilter {
     /// activation `clamp(n_a, 0, 1)`.
     #[inline]
     pub fn update(&mut self, params: &ActivationFilterParams, u: f64, dt_s: f64) -> f64 {
-        let ne = self.excitation_stage + dt_s * (u - self.excitation_stage)
-            / params.excitation_time_constant_s;
+        let ne = self.excitation_stage
+            + dt_s * (u - self.excitation_stage) / params.excitation_time_constant_s;
         let tau = if ne < self.activation_stage {
             params.activation_fall_time_constant_s
         } else {

@@ -61,26 +61,37 @@ impl Mat156Params {
     pub fn from_file(file: &ParameterFile) -> Result<Self, ParamError> {
         let mut t = file.model_table("mat156")?;
         let source = t.string("source")?.to_string();
-        let optimal_length_along_tendon_m = t.number("optimal_length_along_tendon_m", Bounds::Positive)?;
+        let optimal_length_along_tendon_m =
+            t.number("optimal_length_along_tendon_m", Bounds::Positive)?;
         let peak_isometric_force_n = t.number("peak_isometric_force_n", Bounds::Positive)?;
         let maximum_strain_rate_per_s = t.number("maximum_strain_rate_per_s", Bounds::Positive)?;
         let strain_rate_scale_factor = t.number("strain_rate_scale_factor", Bounds::Positive)?;
         let damping_n_s = t.number("damping_n_s", Bounds::NonNegative)?;
         let initial_path_length_m = t.number("initial_path_length_m", Bounds::Positive)?;
-        let reference_time_step_s = t.number("reference_time_step_s", Bounds::Within(1e-9, 1e-2))?;
+        let reference_time_step_s =
+            t.number("reference_time_step_s", Bounds::Within(1e-9, 1e-2))?;
         let mut filter = t.table("activation_filter")?;
         let activation_filter = ActivationFilterParams {
-            excitation_time_constant_s: filter.number("excitation_time_constant_s", Bounds::Positive)?,
+            excitation_time_constant_s: filter
+                .number("excitation_time_constant_s", Bounds::Positive)?,
             activation_rise_time_constant_s: filter
                 .number("activation_rise_time_constant_s", Bounds::Positive)?,
             activation_fall_time_constant_s: filter
                 .number("activation_fall_time_constant_s", Bounds::Positive)?,
         };
         filter.finish()?;
-        let active_force_length =
-            t.linear_curve("active_force_length", "stretch_ratio", "multiplier", Bounds::Finite)?;
-        let passive_force_length =
-            t.linear_curve("passive_force_length", "stretch_ratio", "multiplier", Bounds::Finite)?;
+        let active_force_length = t.linear_curve(
+            "active_force_length",
+            "stretch_ratio",
+            "multiplier",
+            Bounds::Finite,
+        )?;
+        let passive_force_length = t.linear_curve(
+            "passive_force_length",
+            "stretch_ratio",
+            "multiplier",
+            Bounds::Finite,
+        )?;
         let force_velocity = t.linear_curve(
             "force_velocity",
             "normalized_strain_rate",

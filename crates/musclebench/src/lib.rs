@@ -1,0 +1,24 @@
+//! The `musclebench` command-line program as a library: everything `main.rs` dispatches to.
+//!
+//! * [`simulate`]: one muscle driven by a prescribed path length and control history
+//!   (`musclebench simulate`);
+//! * [`input`]: reading and validating such a history from CSV.
+//!
+//! ```no_run
+//! use musclebench::simulate::{SimulateOptions, simulate};
+//! let summary = simulate(&SimulateOptions {
+//!     model: muscle::ModelKind::Mat156,
+//!     params: "models/catsoleus/hl2002.toml".into(),
+//!     input: "examples/inputs/hl2002_stretch_9mm_9mmps_mat156.csv".into(),
+//!     out: "results/mat156.csv".into(),
+//!     dt_s: None,
+//!     every: None,
+//!     resample: None,
+//!     model_options: Default::default(),
+//! })?;
+//! println!("peak force {:?}", summary.peak_force);
+//! # Ok::<(), musclebench::simulate::SimulateError>(())
+//! ```
+
+pub mod input;
+pub mod simulate;

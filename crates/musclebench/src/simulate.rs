@@ -1,0 +1,190 @@
+//! `musclebench simulate`: one muscle driven by a prescribed path length and control history,
+//! with the model's reference stepping, written as CSV.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use muscle::params::ParameterFile;
+use muscle::stepping::ReferenceStepping;
+use muscle::{ModelKind, ModelOptions, build_model};
+
+use crate::input::{InputError, read_input};
+
+/// What to simulate.
+#[derive(Debug, Clone)]
+pub struct SimulateOptions {
+    /// The model.
+    pub model: ModelKind,
+    /// Parameter file with the model's table.
+    pub params: PathBuf,
+    /// Input history (`time_s`, `path_length_m`, `activation` or `excitation`).
+    pub input: PathBuf,
+    /// Output CSV.
+    pub out: PathBuf,
+    /// Time step, s; `None` = the model's reference step.
+    pub dt_s: Option<f64>,
+    /// Write every `every`-th step; `None` = `round(0.001 s / dt)` (1 kHz).
+    pub every: Option<usize>,
+    /// Resample the control column at this many evenly spaced times first (LS-DYNA's
+    /// treatment of the load curves a material reads; the benchmark decks use 100).
+    pub resample: Option<usize>,
+    /// Model options (start-up behaviour).
+    pub model_options: ModelOptions,
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulateSummary {
+    /// Time step used, s.
+    pub dt_s: f64,
+    /// Number of steps taken after the initial one.
+    pub steps: usize,
+    /// Rows written.
+    pub rows: usize,
+    /// Largest force computed, N, and its time, s (`None` if no force was computed).
+    pub peak_force: Option<(f64, f64)>,
+}
+
+/// Why a simulation failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// The parameter file or the model's table is invalid, or the model is unavailable.
+    #[error(transparent)]
+    Model(#[from] muscle::registry::BuildError),
+    /// The input file is invalid.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// Invalid `--dt`, `--every` or `--resample`.
+    #[error("{0}")]
+    Options(String),
+    /// The model failed while stepping.
+    #[error("{model} on {input}: {source}")]
+    Step {
+        /// The model.
+        model: ModelKind,
+        /// The input file.
+        input: PathBuf,
+        /// The model's error.
+        #[source]
+        source: muscle::ModelError,
+    },
+    /// The output could not be written.
+    #[error("{file}: cannot write: {message}")]
+    Output {
+        /// The output file.
+        file: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// Runs the simulation and writes the output file (creating its directory if needed). The
+/// output appears only when the whole run succeeded: rows go to a temporary file beside it,
+/// renamed at the end.
+pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateError> {
+    let file = ParameterFile::load(&options.params).map_err(muscle::registry::BuildError::from)?;
+    let mut model = build_model(options.model, &file, &options.model_options)?;
+    let mut trajectory = read_input(&options.input)?;
+    if let Some(points) = options.resample {
+        if points < 2 {
+            return Err(SimulateError::Options(format!(
+                "--resample {points}: needs at least 2 points"
+            )));
+        }
+        trajectory = trajectory.with_resampled_control(points);
+    }
+    let dt_s = options.dt_s.unwrap_or(model.reference_time_step_s());
+    let stepping = match options.every {
+        Some(every) => ReferenceStepping::new(dt_s, every),
+        None => ReferenceStepping::at_1khz(dt_s),
+    }
+    .map_err(|e| SimulateError::Options(format!("--dt {dt_s} / --every: {e}")))?;
+
+    let output_error = |message: String| SimulateError::Output {
+        file: options.out.clone(),
+        message,
+    };
+    let directory = match options.out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&directory)
+        .map_err(|e| output_error(format!("cannot create {}: {e}", directory.display())))?;
+    let temporary = tempfile::Builder::new()
+        .prefix(".musclebench-")
+        .suffix(".csv.partial")
+        .tempfile_in(&directory)
+        .map_err(|e| {
+            output_error(format!(
+                "cannot create a file in {}: {e}",
+                directory.display()
+            ))
+        })?;
+    let mut writer = std::io::BufWriter::new(temporary);
+    write_header(&mut writer, model.state_names()).map_err(|e| output_error(e.to_string()))?;
+
+    let mut rows = 0;
+    let mut peak: Option<(f64, f64)> = None;
+    let mut write_failure: Option<std::io::Error> = None;
+    let mut line = String::new();
+    stepping
+        .run(model.as_mut(), &trajectory, |record| {
+            if let Some(force) = record.force_n
+                && peak.is_none_or(|(f, _)| force > f)
+            {
+                peak = Some((force, record.input.time_s));
+            }
+            if write_failure.is_some() {
+                return;
+            }
+            line.clear();
+            let values = [
+                record.input.time_s,
+                record.input.path_length_m,
+                record.input.path_velocity_m_per_s,
+                record.activation,
+                record.force_n.unwrap_or(0.0),
+            ];
+            for (i, v) in values.iter().chain(record.state).enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                line.push_str(&v.to_string());
+            }
+            line.push('\n');
+            if let Err(e) = writer.write_all(line.as_bytes()) {
+                write_failure = Some(e);
+            }
+            rows += 1;
+        })
+        .map_err(|source| SimulateError::Step {
+            model: options.model,
+            input: options.input.clone(),
+            source,
+        })?;
+    if let Some(e) = write_failure {
+        return Err(output_error(e.to_string()));
+    }
+    let temporary = writer
+        .into_inner()
+        .map_err(|e| output_error(e.error().to_string()))?;
+    temporary
+        .persist(&options.out)
+        .map_err(|e| output_error(e.error.to_string()))?;
+    Ok(SimulateSummary {
+        dt_s,
+        steps: stepping.last_step(&trajectory),
+        rows,
+        peak_force: peak,
+    })
+}
+
+fn write_header(out: &mut impl Write, states: &[&str]) -> std::io::Result<()> {
+    let mut header = String::from("time_s,path_length_m,path_velocity_m_per_s,activation,force_n");
+    for s in states {
+        header.push(',');
+        header.push_str(s);
+    }
+    header.push('\n');
+    out.write_all(header.as_bytes())
+}
