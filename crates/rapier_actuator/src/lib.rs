@@ -1,13 +1,71 @@
 //! Muscle models of the [`muscle`] crate as path actuators between Rapier bodies.
 //!
-//! This crate is a placeholder while the models are built: it will hold the muscle path
-//! (attachment points on rigid bodies, length, lengthening velocity, force distribution), the
-//! lockstep coupling of muscle sub-steps with the rigid-body step, URDF skeletons and scene
-//! files. It depends on nothing but [`muscle`] until then.
+//! * [`MusclePath`]: attachment points on rigid bodies (origin, via points, insertion); the
+//!   path's length, lengthening velocity and segment directions, in `f64`.
+//! * [`MuscleActuator`]: a path, a boxed [`muscle::MuscleModel`] of any kind, and its
+//!   [`ControlSource`].
+//! * [`MuscleSet`]: the muscles of a scene, stepped in lockstep with the rigid-body solver
+//!   with whole numbers of muscle sub-steps per rigid step; see [`set`] for the coupling
+//!   scheme, its order of accuracy and its precision.
+//!
+//! The muscle state stays `f64` whatever float the rigid solver uses; [`convert`] is the one
+//! place where the two meet.
 //!
 //! ```
-//! // The models this crate will drive are the `muscle` crate's.
-//! let _: Option<Box<dyn muscle::MuscleModel>> = None;
+//! use muscle::mat156::{Mat156, Mat156Params};
+//! use muscle::{Control, MuscleModel};
+//! use rapier3d::prelude::*;
+//! use rapier_actuator::{ControlSource, MuscleActuator, MusclePath, MuscleSet, PathPoint};
+//! use rapier3d::math::glamx::glam::DVec3;
+//!
+//! let mut world = PhysicsWorld::new();
+//! world.gravity = Vector::ZERO;
+//! world.integration_parameters.dt = 1e-3;
+//! let ground = world.bodies.insert(RigidBodyBuilder::fixed());
+//! let mass = world.bodies.insert(
+//!     RigidBodyBuilder::dynamic()
+//!         .translation(Vector::new(0.0452658, 0.0, 0.0))
+//!         .additional_mass(1.0),
+//! );
+//! let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/catsoleus/hl2002.toml");
+//! let model = Mat156::new(Mat156Params::load(file)?);
+//! let path = MusclePath::new(
+//!     "soleus",
+//!     vec![
+//!         PathPoint { body: ground, local_m: DVec3::ZERO },
+//!         PathPoint { body: mass, local_m: DVec3::ZERO },
+//!     ],
+//!     &world.bodies,
+//! )?;
+//! let mut muscles = MuscleSet::new();
+//! let soleus = muscles.insert(MuscleActuator::new(
+//!     "soleus",
+//!     path,
+//!     Box::new(model),
+//!     ControlSource::Constant(Control::Excitation(1.0)),
+//! ));
+//! for _ in 0..100 {
+//!     muscles.step(&mut world.bodies, &world.colliders, 1e-3)?;
+//!     world.step();
+//! }
+//! // The active muscle pulls the mass towards the ground.
+//! assert!(world.bodies[mass].translation().x < 0.0452658);
+//! assert!(muscles.get(soleus).unwrap().applied_tension_n() > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod actuator;
+mod control;
+pub mod convert;
+mod error;
+pub mod path;
+pub mod set;
+
+pub use actuator::MuscleActuator;
+pub use control::ControlSource;
+pub use error::ActuatorError;
+pub use path::{BodyMotion, MIN_SEGMENT_LENGTH_M, MusclePath, PathKinematics, PathPoint};
+pub use set::{KinematicHint, MuscleHandle, MuscleSet};
+
 pub use muscle;
+pub use rapier3d;
