@@ -286,6 +286,55 @@ impl<'a> TableReader<'a> {
         Ok(TableReader::new(self.file, &name, table))
     }
 
+    /// A required array of tables (`[[field]]`, or an array of inline tables), each read by its
+    /// own reader named `field[i]`.
+    pub fn tables(&mut self, field: &str) -> Result<Vec<TableReader<'a>>, ParamError> {
+        let value = self.get(field)?;
+        let array = value
+            .as_array()
+            .ok_or_else(|| self.wrong_type(field, value, "an array of tables"))?;
+        let mut readers = Vec::with_capacity(array.len());
+        for (i, element) in array.iter().enumerate() {
+            let indexed = format!("{field}[{i}]");
+            let table = element
+                .as_table()
+                .ok_or_else(|| self.wrong_type(&indexed, element, "a table"))?;
+            let name = if self.name.is_empty() {
+                indexed
+            } else {
+                format!("{}.{indexed}", self.name)
+            };
+            readers.push(TableReader::new(self.file, &name, table));
+        }
+        Ok(readers)
+    }
+
+    /// A required array of strings.
+    pub fn strings(&mut self, field: &str) -> Result<Vec<&'a str>, ParamError> {
+        let value = self.get(field)?;
+        let array = value
+            .as_array()
+            .ok_or_else(|| self.wrong_type(field, value, "an array of strings"))?;
+        array
+            .iter()
+            .enumerate()
+            .map(|(i, element)| {
+                element
+                    .as_str()
+                    .ok_or_else(|| self.wrong_type(&format!("{field}[{i}]"), element, "a string"))
+            })
+            .collect()
+    }
+
+    /// A required array of exactly three numbers within `bounds` (a point or vector).
+    pub fn vector3(&mut self, field: &str, bounds: Bounds) -> Result<[f64; 3], ParamError> {
+        let numbers = self.numbers(field, bounds)?;
+        match numbers.as_slice() {
+            &[x, y, z] => Ok([x, y, z]),
+            _ => Err(self.length_error(field, numbers.len(), "3".to_string())),
+        }
+    }
+
     /// A required sub-table `field` holding a piecewise-linear curve as two arrays,
     /// `x_field` (non-decreasing abscissae; a repeated value is a step) and `y_field`, of the
     /// same length (at least 2); no other keys but an optional `source` string.

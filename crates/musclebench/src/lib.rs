@@ -2,7 +2,8 @@
 //!
 //! * [`simulate`]: one muscle driven by a prescribed path length and control history
 //!   (`musclebench simulate`);
-//! * [`input`]: reading and validating such a history from CSV.
+//! * [`input`]: reading and validating such a history from CSV;
+//! * [`scene`]: a scene file run headless, its probes written as CSV (`musclebench scene`).
 //!
 //! ```no_run
 //! use musclebench::simulate::{SimulateOptions, simulate};
@@ -21,4 +22,5 @@
 //! ```
 
 pub mod input;
+pub mod scene;
 pub mod simulate;

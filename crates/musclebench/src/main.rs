@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use muscle::{Initialization, ModelKind, ModelOptions};
+use musclebench::scene::run_scene;
 use musclebench::simulate::{SimulateOptions, simulate};
 
 #[derive(Parser)]
@@ -45,6 +46,17 @@ enum Command {
         #[arg(long)]
         resample: Option<usize>,
         /// Start-up behaviour: as the original binary behaves, or as intended (VEXAT only).
+        #[arg(long, value_enum, default_value_t = Init::AsCompiled)]
+        init: Init,
+    },
+    /// Run a scene file (URDF skeleton, muscles, drivers) headless and write its probes as CSV.
+    Scene {
+        /// The scene file (e.g. scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml).
+        file: PathBuf,
+        /// Output directory for the probe CSVs.
+        #[arg(long)]
+        out: PathBuf,
+        /// Start-up behaviour of the models: as compiled, or as intended (VEXAT only).
         #[arg(long, value_enum, default_value_t = Init::AsCompiled)]
         init: Init,
     },
@@ -101,10 +113,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 Model::Ehtm => ModelKind::Ehtm,
                 Model::Vexat => ModelKind::Vexat,
             };
-            let initialization = match init {
-                Init::AsCompiled => Initialization::AsCompiled,
-                Init::Intended => Initialization::Intended,
-            };
+            let initialization = initialization(init);
             let summary = simulate(&SimulateOptions {
                 model,
                 params,
@@ -128,5 +137,30 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             );
             Ok(())
         }
+        Command::Scene { file, out, init } => {
+            let options = ModelOptions {
+                initialization: initialization(init),
+            };
+            let summary = run_scene(&file, &out, &options, |_, _| {})?;
+            println!(
+                "{}: {} rigid steps; wrote {}",
+                file.display(),
+                summary.steps,
+                summary
+                    .files
+                    .iter()
+                    .map(|f| f.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            Ok(())
+        }
+    }
+}
+
+fn initialization(init: Init) -> Initialization {
+    match init {
+        Init::AsCompiled => Initialization::AsCompiled,
+        Init::Intended => Initialization::Intended,
     }
 }

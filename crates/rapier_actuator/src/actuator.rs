@@ -1,6 +1,6 @@
 //! A muscle actuator: a path, a muscle model and its control source.
 
-use muscle::{MuscleModel, MuscleOutput};
+use muscle::{MuscleInput, MuscleModel, MuscleOutput};
 
 use crate::control::ControlSource;
 use crate::path::{MusclePath, PathKinematics};
@@ -14,6 +14,7 @@ pub struct MuscleActuator {
     pub(crate) control: ControlSource,
     pub(crate) kinematics: PathKinematics,
     pub(crate) initialized: bool,
+    pub(crate) last_input: Option<MuscleInput>,
     pub(crate) last_output: Option<MuscleOutput>,
     pub(crate) applied_tension_n: f64,
 }
@@ -33,6 +34,7 @@ impl MuscleActuator {
             control,
             kinematics: PathKinematics::default(),
             initialized: false,
+            last_input: None,
             last_output: None,
             applied_tension_n: 0.0,
         }
@@ -67,6 +69,12 @@ impl MuscleActuator {
     /// velocity).
     pub fn kinematics(&self) -> &PathKinematics {
         &self.kinematics
+    }
+
+    /// The model's input at the end of the last rigid step (its last sub-step), or at the
+    /// start time after initialisation.
+    pub fn last_input(&self) -> Option<MuscleInput> {
+        self.last_input
     }
 
     /// The model's output at the end of the last rigid step (its last sub-step), if it has

@@ -1,21 +1,21 @@
 //! What drives a muscle's activation or excitation over time.
 
 use muscle::Control;
-use muscle::curves::LinearCurve;
 use muscle::stepping::ControlKind;
+
+use crate::waveform::Waveform;
 
 /// The source of a muscle's control signal.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ControlSource {
     /// The same control at all times.
     Constant(Control),
-    /// A piecewise-linear schedule in time (`x` = time in s, `y` = value in `[0, 1]`), held
-    /// beyond its ends.
-    Schedule {
+    /// A function of time (a schedule, a CSV waveform, ...), clamped to `[0, 1]`.
+    Waveform {
         /// Whether the values are activations or excitations.
         kind: ControlKind,
         /// Value against time.
-        curve: LinearCurve,
+        waveform: Waveform,
     },
 }
 
@@ -25,10 +25,8 @@ impl ControlSource {
     pub fn at(&self, time_s: f64) -> Control {
         match self {
             Self::Constant(c) => *c,
-            Self::Schedule { kind, curve } => {
-                let x = curve.x();
-                let t = time_s.clamp(x[0], x[x.len() - 1]);
-                kind.with_value(curve.evaluate(t))
+            Self::Waveform { kind, waveform } => {
+                kind.with_value(waveform.value(time_s).clamp(0.0, 1.0))
             }
         }
     }

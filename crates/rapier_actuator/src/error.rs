@@ -14,7 +14,9 @@ pub enum ActuatorError {
         found: usize,
     },
     /// A path point on a body that is not in the body set.
-    #[error("muscle `{muscle}`: path point {point} is attached to a body that does not exist ({body:?})")]
+    #[error(
+        "muscle `{muscle}`: path point {point} is attached to a body that does not exist ({body:?})"
+    )]
     MissingBody {
         /// The muscle.
         muscle: String,

@@ -59,13 +59,18 @@ mod control;
 pub mod convert;
 mod error;
 pub mod path;
+pub mod scene;
 pub mod set;
+pub mod skeleton;
+pub mod waveform;
 
 pub use actuator::MuscleActuator;
 pub use control::ControlSource;
 pub use error::ActuatorError;
 pub use path::{BodyMotion, MIN_SEGMENT_LENGTH_M, MusclePath, PathKinematics, PathPoint};
+pub use scene::{Scene, SceneError, SceneFile};
 pub use set::{KinematicHint, MuscleHandle, MuscleSet};
+pub use waveform::Waveform;
 
 pub use muscle;
 pub use rapier3d;

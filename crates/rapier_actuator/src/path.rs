@@ -50,7 +50,11 @@ impl BodyMotion {
 
     /// A motion given exactly in `f64`, e.g. by a kinematic driver: the pose, the velocity of
     /// the body frame's origin and the angular velocity.
-    pub fn exact(pose: PoseF64, origin_velocity_m_per_s: DVec3, angular_velocity_rad_per_s: DVec3) -> Self {
+    pub fn exact(
+        pose: PoseF64,
+        origin_velocity_m_per_s: DVec3,
+        angular_velocity_rad_per_s: DVec3,
+    ) -> Self {
         Self {
             pose,
             reference_point_m: pose.translation_m,
@@ -63,7 +67,9 @@ impl BodyMotion {
     #[inline]
     pub fn velocity_at(&self, point_m: DVec3) -> DVec3 {
         self.reference_velocity_m_per_s
-            + self.angular_velocity_rad_per_s.cross(point_m - self.reference_point_m)
+            + self
+                .angular_velocity_rad_per_s
+                .cross(point_m - self.reference_point_m)
     }
 }
 
@@ -166,7 +172,8 @@ impl MusclePath {
                 out.directions[i - 1] = direction;
                 out.segment_lengths_m[i - 1] = length;
                 out.length_m += length;
-                out.velocity_m_per_s += (velocities[i % 2] - velocities[(i - 1) % 2]).dot(direction);
+                out.velocity_m_per_s +=
+                    (velocities[i % 2] - velocities[(i - 1) % 2]).dot(direction);
             }
         }
         Ok(())

@@ -95,7 +95,11 @@ struct BodyLoad {
 pub struct MuscleSet {
     slots: Vec<Slot>,
     hints: Vec<(RigidBodyHandle, KinematicHint)>,
-    applied: Vec<(RigidBodyHandle, rapier3d::math::Vector, rapier3d::math::Vector)>,
+    applied: Vec<(
+        RigidBodyHandle,
+        rapier3d::math::Vector,
+        rapier3d::math::Vector,
+    )>,
     loads: Vec<BodyLoad>,
     scratch: PathKinematics,
     time_s: f64,
@@ -191,6 +195,53 @@ impl MuscleSet {
         self.applied.retain(|(b, _, _)| *b != body);
     }
 
+    /// Initialises every muscle that has not started yet at the current poses and time (with
+    /// path velocity 0, as the reference stepping starts), so that its output at the start
+    /// time can be read before the first step. [`MuscleSet::step`] does this itself when needed.
+    pub fn initialize(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
+    ) -> Result<(), ActuatorError> {
+        let time_s = self.time_s;
+        for slot in &mut self.slots {
+            let Some(actuator) = slot.actuator.as_mut() else {
+                continue;
+            };
+            if actuator.initialized {
+                continue;
+            }
+            for point in actuator.path.points() {
+                if let Some(rb) = bodies.get_mut(point.body)
+                    && rb.is_dynamic()
+                {
+                    rb.recompute_mass_properties_from_colliders(colliders);
+                }
+            }
+            let hints = &self.hints;
+            let name = actuator.name.clone();
+            actuator
+                .path
+                .evaluate(&name, time_s, &mut actuator.kinematics, |h| {
+                    motion_of(h, hints, bodies)
+                })?;
+            let input = MuscleInput {
+                time_s,
+                path_length_m: actuator.kinematics.length_m,
+                path_velocity_m_per_s: 0.0,
+                control: actuator.control.at(time_s),
+            };
+            let output = actuator
+                .model
+                .initialize(&input)
+                .map_err(|e| model_error(actuator, e))?;
+            actuator.last_input = Some(input);
+            actuator.last_output = Some(output);
+            actuator.initialized = true;
+        }
+        Ok(())
+    }
+
     /// Advances every muscle over the rigid step `dt_s` and applies its forces to the bodies
     /// (see the module docs for the order); call it right before the rigid step. Kinematic
     /// hints are used and then cleared.
@@ -205,30 +256,24 @@ impl MuscleSet {
         colliders: &ColliderSet,
         dt_s: f64,
     ) -> Result<(), ActuatorError> {
+        self.initialize(bodies, colliders)?;
         let time_s = self.time_s;
         self.loads.clear();
         for slot in &mut self.slots {
             let Some(actuator) = slot.actuator.as_mut() else {
                 continue;
             };
-            if !actuator.initialized {
-                for point in actuator.path.points() {
-                    if let Some(rb) = bodies.get_mut(point.body)
-                        && rb.is_dynamic()
-                    {
-                        rb.recompute_mass_properties_from_colliders(colliders);
-                    }
-                }
-            }
             let hints = &self.hints;
-            let motion_now = |h: RigidBodyHandle| {
-                hints
-                    .iter()
-                    .find(|(b, _)| *b == h)
-                    .map(|(_, hint)| hint.now)
-                    .or_else(|| bodies.get(h).map(BodyMotion::of_rapier_body))
-            };
-            advance_muscle(actuator, time_s, dt_s, motion_now, hints, &mut self.scratch, bodies)?;
+            let motion_now = |h: RigidBodyHandle| motion_of(h, hints, bodies);
+            advance_muscle(
+                actuator,
+                time_s,
+                dt_s,
+                motion_now,
+                hints,
+                &mut self.scratch,
+                bodies,
+            )?;
             accumulate_loads(actuator, &mut self.loads, bodies);
         }
         self.apply_loads(bodies);
@@ -241,10 +286,17 @@ impl MuscleSet {
     fn apply_loads(&mut self, bodies: &mut RigidBodySet) {
         // New loads, narrowed once to f32.
         let zero = rapier3d::math::Vector::ZERO;
-        let mut next: Vec<(RigidBodyHandle, rapier3d::math::Vector, rapier3d::math::Vector)> =
-            Vec::with_capacity(self.loads.len().max(self.applied.len()));
+        let mut next: Vec<(
+            RigidBodyHandle,
+            rapier3d::math::Vector,
+            rapier3d::math::Vector,
+        )> = Vec::with_capacity(self.loads.len().max(self.applied.len()));
         for load in &self.loads {
-            next.push((load.body, vector_to_rapier(load.force), vector_to_rapier(load.torque)));
+            next.push((
+                load.body,
+                vector_to_rapier(load.force),
+                vector_to_rapier(load.torque),
+            ));
         }
         // Bodies loaded last step but not this one: remove their old loads.
         for &(body, _, _) in &self.applied {
@@ -272,6 +324,19 @@ impl MuscleSet {
         next.retain(|(_, f, t)| *f != zero || *t != zero);
         self.applied = next;
     }
+}
+
+/// The motion of body `h`: its kinematic hint if it has one, else Rapier's state.
+fn motion_of(
+    h: RigidBodyHandle,
+    hints: &[(RigidBodyHandle, KinematicHint)],
+    bodies: &RigidBodySet,
+) -> Option<BodyMotion> {
+    hints
+        .iter()
+        .find(|(b, _)| *b == h)
+        .map(|(_, hint)| hint.now)
+        .or_else(|| bodies.get(h).map(BodyMotion::of_rapier_body))
 }
 
 /// Number of model sub-steps in a rigid step, or an error if it is not a whole number.
@@ -315,20 +380,6 @@ fn advance_muscle(
         .evaluate(&name, time_s, &mut actuator.kinematics, motion_now)?;
     let length = actuator.kinematics.length_m;
     let velocity = actuator.kinematics.velocity_m_per_s;
-    if !actuator.initialized {
-        let input = MuscleInput {
-            time_s,
-            path_length_m: length,
-            path_velocity_m_per_s: 0.0,
-            control: actuator.control.at(time_s),
-        };
-        let output = actuator
-            .model
-            .initialize(&input)
-            .map_err(|e| model_error(actuator, e))?;
-        actuator.last_output = Some(output);
-        actuator.initialized = true;
-    }
     let next_known = actuator.path.points().iter().all(|p| {
         hints
             .iter()
@@ -366,6 +417,7 @@ fn advance_muscle(
             .step(&input, model_dt)
             .map_err(|e| model_error(actuator, e))?;
         sum += output.force_n.unwrap_or(0.0);
+        actuator.last_input = Some(input);
         actuator.last_output = Some(output);
     }
     actuator.applied_tension_n = sum / n as f64;
@@ -418,4 +470,3 @@ fn add_load(
         }),
     }
 }
-

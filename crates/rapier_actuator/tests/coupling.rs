@@ -2,18 +2,21 @@
 //! equilibrium of a hanging mass, virtual work across a joint, and the path velocity as the
 //! time derivative of the path length.
 
-use muscle::mat156::{Mat156, Mat156Params};
 use muscle::Control;
-use rapier3d::math::glamx::glam::{DQuat, DVec3};
-use rapier3d::prelude::*;
+use muscle::mat156::{Mat156, Mat156Params};
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{
     ActuatorError, BodyMotion, ControlSource, MuscleActuator, MusclePath, MuscleSet,
     PathKinematics, PathPoint,
 };
+use rapier3d::math::glamx::glam::{DQuat, DVec3};
+use rapier3d::prelude::*;
 
 fn mat156() -> Mat156 {
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/catsoleus/hl2002.toml");
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/catsoleus/hl2002.toml"
+    );
     Mat156::new(Mat156Params::load(file).unwrap())
 }
 
@@ -88,7 +91,9 @@ fn free_bodies_momentum_drift(solver_iterations: usize) -> (f64, f64, f64) {
     let (p0, l0) = momentum(&world, &balls);
     let mut peak_tension: f64 = 0.0;
     for _ in 0..1000 {
-        muscles.step(&mut world.bodies, &world.colliders, 1e-3).unwrap();
+        muscles
+            .step(&mut world.bodies, &world.colliders, 1e-3)
+            .unwrap();
         world.step();
         peak_tension = peak_tension.max(muscles.get(h).unwrap().applied_tension_n());
     }
@@ -153,13 +158,18 @@ fn hanging_mass_settles_at_the_passive_force_length_equilibrium() {
         ControlSource::Constant(Control::Activation(0.0)),
     ));
     for _ in 0..8000 {
-        muscles.step(&mut world.bodies, &world.colliders, 1e-3).unwrap();
+        muscles
+            .step(&mut world.bodies, &world.colliders, 1e-3)
+            .unwrap();
         world.step();
     }
     let weight = mass_kg as f64 * 9.81_f32 as f64;
     let muscle = muscles.get(h).unwrap();
     let tension = muscle.applied_tension_n();
-    assert!(((tension - weight) / weight).abs() < 1e-3, "tension {tension} vs weight {weight}");
+    assert!(
+        ((tension - weight) / weight).abs() < 1e-3,
+        "tension {tension} vs weight {weight}"
+    );
     // The length where the passive curve gives the weight: F = PIS · SSP(λ).
     let lambda = passive_stretch_for(&params, weight / params.peak_isometric_force_n);
     let expected_length = lambda * l_ref;
@@ -180,7 +190,13 @@ fn joint_torque_is_tension_times_moment_arm() {
     let rotation = |angle: f64| DQuat::from_rotation_z(angle);
     let lower = bodies.insert(
         RigidBodyBuilder::dynamic()
-            .pose(PoseF64 { rotation: rotation(q), translation_m: DVec3::ZERO }.to_rapier())
+            .pose(
+                PoseF64 {
+                    rotation: rotation(q),
+                    translation_m: DVec3::ZERO,
+                }
+                .to_rapier(),
+            )
             .additional_mass(1.0),
     );
     let points = vec![
@@ -196,19 +212,27 @@ fn joint_torque_is_tension_times_moment_arm() {
         Box::new(mat156()),
         ControlSource::Constant(Control::Activation(1.0)),
     ));
-    muscles.step(&mut bodies, &ColliderSet::new(), 1e-3).unwrap();
+    muscles
+        .step(&mut bodies, &ColliderSet::new(), 1e-3)
+        .unwrap();
     let tension = muscles.get(h).unwrap().applied_tension_n();
     assert!(tension > 1.0);
     // Torque about the joint (the origin) on the lower body, from what the set applied.
     let b = &bodies[lower];
-    let torque = b.user_torque().as_dvec3() + b.center_of_mass().as_dvec3().cross(b.user_force().as_dvec3());
+    let torque = b.user_torque().as_dvec3()
+        + b.center_of_mass()
+            .as_dvec3()
+            .cross(b.user_force().as_dvec3());
     // -dL/dq by central differences on exactly set f64 poses.
     let length_at = |angle: f64| {
         let mut k = PathKinematics::default();
         path.evaluate("m", 0.0, &mut k, |body| {
             Some(if body == lower {
                 BodyMotion::exact(
-                    PoseF64 { rotation: rotation(angle), translation_m: DVec3::ZERO },
+                    PoseF64 {
+                        rotation: rotation(angle),
+                        translation_m: DVec3::ZERO,
+                    },
                     DVec3::ZERO,
                     DVec3::ZERO,
                 )
@@ -222,7 +246,10 @@ fn joint_torque_is_tension_times_moment_arm() {
     let dq = 1e-6;
     let moment_arm = -(length_at(q + dq) - length_at(q - dq)) / (2.0 * dq);
     let expected = tension * moment_arm;
-    assert!(moment_arm.abs() > 1e-3, "the path crosses the joint with a moment arm");
+    assert!(
+        moment_arm.abs() > 1e-3,
+        "the path crosses the joint with a moment arm"
+    );
     assert!(
         ((torque.z - expected) / expected).abs() < 1e-4,
         "torque {} vs tension × moment arm {expected}",
@@ -243,7 +270,14 @@ fn path_velocity_is_the_derivative_of_path_length() {
             let v = DVec3::new(-0.01, 0.0, 0.03);
             let origin = DVec3::new(0.08, 0.02, 0.0) + v * t;
             let rotation = DQuat::from_scaled_axis(w * t);
-            (PoseF64 { rotation, translation_m: origin }, v, w)
+            (
+                PoseF64 {
+                    rotation,
+                    translation_m: origin,
+                },
+                v,
+                w,
+            )
         };
         BodyMotion::exact(pose, v, w)
     };
@@ -252,14 +286,20 @@ fn path_velocity_is_the_derivative_of_path_length() {
     let b = bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.08, 0.02, 0.0)));
     let path = MusclePath::new(
         "m",
-        vec![point(a, 0.0, 0.01, 0.0), point(a, 0.03, 0.0, 0.0), point(b, 0.0, -0.01, 0.02)],
+        vec![
+            point(a, 0.0, 0.01, 0.0),
+            point(a, 0.03, 0.0, 0.0),
+            point(b, 0.0, -0.01, 0.02),
+        ],
         &bodies,
     )
     .unwrap();
     let evaluate = |t: f64| {
         let mut k = PathKinematics::default();
-        path.evaluate("m", t, &mut k, |h| Some(motion_at(t, if h == a { 0 } else { 1 })))
-            .unwrap();
+        path.evaluate("m", t, &mut k, |h| {
+            Some(motion_at(t, if h == a { 0 } else { 1 }))
+        })
+        .unwrap();
         k
     };
     for t in [0.0, 0.1, 0.37] {
@@ -278,15 +318,29 @@ fn bad_paths_are_errors() {
     let mut bodies = RigidBodySet::new();
     let a = bodies.insert(RigidBodyBuilder::fixed());
     let b = bodies.insert(RigidBodyBuilder::dynamic());
-    let zero = MusclePath::new("m", vec![point(a, 0.0, 0.0, 0.0), point(b, 0.0, 0.0, 0.0)], &bodies);
+    let zero = MusclePath::new(
+        "m",
+        vec![point(a, 0.0, 0.0, 0.0), point(b, 0.0, 0.0, 0.0)],
+        &bodies,
+    );
     assert_eq!(
         zero.unwrap_err().to_string(),
         "muscle `m`: segment 0 (points 0 and 1) has zero length (under 1e-6 m) at t = 0 s"
     );
     let one = MusclePath::new("m", vec![point(a, 0.0, 0.0, 0.0)], &bodies);
-    assert!(matches!(one, Err(ActuatorError::TooFewPoints { found: 1, .. })));
-    let nan = MusclePath::new("m", vec![point(a, f64::NAN, 0.0, 0.0), point(b, 0.1, 0.0, 0.0)], &bodies);
-    assert!(matches!(nan, Err(ActuatorError::NonFinitePoint { point: 0, .. })));
+    assert!(matches!(
+        one,
+        Err(ActuatorError::TooFewPoints { found: 1, .. })
+    ));
+    let nan = MusclePath::new(
+        "m",
+        vec![point(a, f64::NAN, 0.0, 0.0), point(b, 0.1, 0.0, 0.0)],
+        &bodies,
+    );
+    assert!(matches!(
+        nan,
+        Err(ActuatorError::NonFinitePoint { point: 0, .. })
+    ));
     let removed = bodies.insert(RigidBodyBuilder::dynamic());
     bodies.remove(
         removed,
@@ -297,12 +351,23 @@ fn bad_paths_are_errors() {
         &mut SoftBodySet::new(),
         true,
     );
-    let missing = MusclePath::new("m", vec![point(a, 0.0, 0.0, 0.0), point(removed, 0.1, 0.0, 0.0)], &bodies);
-    assert!(matches!(missing, Err(ActuatorError::MissingBody { point: 1, .. })));
+    let missing = MusclePath::new(
+        "m",
+        vec![point(a, 0.0, 0.0, 0.0), point(removed, 0.1, 0.0, 0.0)],
+        &bodies,
+    );
+    assert!(matches!(
+        missing,
+        Err(ActuatorError::MissingBody { point: 1, .. })
+    ));
 
     // A rigid step that is not a whole number of MAT_156 steps (1e-4 s).
-    let path = MusclePath::new("m", vec![point(a, 0.0, 0.0, 0.0), point(b, 0.05, 0.0, 0.0)], &bodies)
-        .unwrap();
+    let path = MusclePath::new(
+        "m",
+        vec![point(a, 0.0, 0.0, 0.0), point(b, 0.05, 0.0, 0.0)],
+        &bodies,
+    )
+    .unwrap();
     let mut muscles = MuscleSet::new();
     muscles.insert(MuscleActuator::new(
         "m",
@@ -310,7 +375,9 @@ fn bad_paths_are_errors() {
         Box::new(mat156()),
         ControlSource::Constant(Control::Activation(0.0)),
     ));
-    let err = muscles.step(&mut bodies, &ColliderSet::new(), 2.5e-4).unwrap_err();
+    let err = muscles
+        .step(&mut bodies, &ColliderSet::new(), 2.5e-4)
+        .unwrap_err();
     assert_eq!(
         err.to_string(),
         "muscle `m`: the rigid time step 0.00025 s is not a whole multiple of the mat156 \
@@ -318,6 +385,8 @@ fn bad_paths_are_errors() {
     );
     // Moving the insertion onto the origin makes the segment vanish at run time.
     bodies[b].set_translation(Vector::new(-0.05, 0.0, 0.0), true);
-    let err = muscles.step(&mut bodies, &ColliderSet::new(), 1e-3).unwrap_err();
+    let err = muscles
+        .step(&mut bodies, &ColliderSet::new(), 1e-3)
+        .unwrap_err();
     assert!(err.to_string().contains("has zero length"), "{err}");
 }

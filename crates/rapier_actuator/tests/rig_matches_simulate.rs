@@ -5,12 +5,12 @@
 use muscle::params::ParameterFile;
 use muscle::stepping::{ControlKind, ReferenceStepping, Trajectory};
 use muscle::{ModelKind, ModelOptions, build_model};
-use rapier3d::math::glamx::glam::DVec3;
-use rapier3d::prelude::*;
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{
     BodyMotion, ControlSource, KinematicHint, MuscleActuator, MusclePath, MuscleSet, PathPoint,
 };
+use rapier3d::math::glamx::glam::DVec3;
+use rapier3d::prelude::*;
 
 /// The HL2002 9 mm at 9 mm/s active stretch (protocols.md §3.1–3.2) with the model's own
 /// initial path length and control kind, as in `examples/inputs/`.
@@ -19,7 +19,13 @@ fn stretch_trial(initial_length_m: f64, kind: ControlKind) -> Trajectory {
     let control = vec![0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0];
     let length = time
         .iter()
-        .map(|&t| if t <= 2.38 { initial_length_m } else { initial_length_m + 0.009 })
+        .map(|&t| {
+            if t <= 2.38 {
+                initial_length_m
+            } else {
+                initial_length_m + 0.009
+            }
+        })
         .collect();
     Trajectory::new(time, length, control, kind).unwrap()
 }
@@ -42,7 +48,9 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
     let mut reference = Vec::new();
     ReferenceStepping::new(model_dt, every)
         .unwrap()
-        .run(reference_model.as_mut(), &trial, |r| reference.push(r.force_n))
+        .run(reference_model.as_mut(), &trial, |r| {
+            reference.push(r.force_n)
+        })
         .unwrap();
 
     // The rig: ground at the origin with the muscle's origin at x = -L0; the carriage's frame
@@ -55,21 +63,32 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
     let path = MusclePath::new(
         "soleus",
         vec![
-            PathPoint { body: ground, local_m: DVec3::new(-initial_length, 0.0, 0.0) },
-            PathPoint { body: carriage, local_m: DVec3::ZERO },
+            PathPoint {
+                body: ground,
+                local_m: DVec3::new(-initial_length, 0.0, 0.0),
+            },
+            PathPoint {
+                body: carriage,
+                local_m: DVec3::ZERO,
+            },
         ],
         &bodies,
     )
     .unwrap();
     let times = vec![0.0, 0.949, 0.95, 8.38, 8.381, 13.38];
     let values = vec![0.0, 0.0, 1.0, 1.0, 0.0, 0.0];
-    let schedule = muscle::curves::LinearCurve::new(times, values).unwrap();
+    let schedule = rapier_actuator::Waveform::PiecewiseLinear(
+        muscle::curves::LinearCurve::new(times, values).unwrap(),
+    );
     let mut muscles = MuscleSet::new();
     let h = muscles.insert(MuscleActuator::new(
         "soleus",
         path,
         build_model(kind, &file, &options).unwrap(),
-        ControlSource::Schedule { kind: control_kind, curve: schedule },
+        ControlSource::Waveform {
+            kind: control_kind,
+            waveform: schedule,
+        },
     ));
     let rigid_dt = 1e-3;
     let displacement = |t: f64| trial.path_length_m(t) - initial_length;
@@ -81,14 +100,27 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
         let t_next = (n + 1) as f64 * rigid_dt;
         let now = PoseF64::from_translation(DVec3::new(displacement(t), 0.0, 0.0));
         let next = PoseF64::from_translation(DVec3::new(displacement(t_next), 0.0, 0.0));
-        let velocity = DVec3::new((displacement(t_next) - displacement(t)) / rigid_dt, 0.0, 0.0);
+        let velocity = DVec3::new(
+            (displacement(t_next) - displacement(t)) / rigid_dt,
+            0.0,
+            0.0,
+        );
         bodies[carriage].set_next_kinematic_position(next.to_rapier());
         muscles.set_kinematic_hint(
             carriage,
-            KinematicHint { now: BodyMotion::exact(now, velocity, DVec3::ZERO), next_pose: Some(next) },
+            KinematicHint {
+                now: BodyMotion::exact(now, velocity, DVec3::ZERO),
+                next_pose: Some(next),
+            },
         );
         muscles.step(&mut bodies, &colliders, rigid_dt).unwrap();
-        let rig_force = muscles.get(h).unwrap().last_output().unwrap().force_n.unwrap_or(0.0);
+        let rig_force = muscles
+            .get(h)
+            .unwrap()
+            .last_output()
+            .unwrap()
+            .force_n
+            .unwrap_or(0.0);
         let reference_force = reference[n + 1].unwrap_or(0.0);
         peak = peak.max(reference_force.abs());
         worst = worst.max((rig_force - reference_force).abs());
@@ -99,7 +131,10 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
         eprintln!("{kind}: worst {worst} N, peak {peak} N");
     }
     assert!(peak > 10.0, "{kind}: the trial contracts ({peak} N)");
-    assert!(worst <= 1e-3 * peak, "{kind}: worst difference {worst} N against a peak of {peak} N");
+    assert!(
+        worst <= 1e-3 * peak,
+        "{kind}: worst difference {worst} N against a peak of {peak} N"
+    );
 }
 
 fn initial_path_length(file: &ParameterFile, kind: ModelKind) -> f64 {

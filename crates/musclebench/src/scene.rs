@@ -1,0 +1,191 @@
+//! `musclebench scene`: run a scene file headless and write its probes as CSV.
+//!
+//! Files written in the output directory:
+//! * `muscle_<name>.csv`: the columns of `musclebench simulate`'s output
+//!   (`time_s,path_length_m,path_velocity_m_per_s,activation,force_n`, then the model's
+//!   states), so a rig trial and a `simulate` run compare column by column;
+//! * `body_<link>.csv`: `time_s,x_m,y_m,z_m,qx,qy,qz,qw` (position of the link frame and its
+//!   orientation quaternion);
+//! * `joint_<name>.csv`: `time_s,coordinate_rad` or `time_s,coordinate_m`.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use muscle::ModelOptions;
+use rapier_actuator::skeleton::JointKind;
+use rapier_actuator::{Scene, SceneError, SceneFile};
+
+/// What a finished scene run reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneSummary {
+    /// Rigid steps taken.
+    pub steps: usize,
+    /// Files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// Why a scene run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneRunError {
+    /// The scene is invalid or failed while stepping.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// An output file could not be written.
+    #[error("{file}: cannot write: {message}")]
+    Output {
+        /// The file.
+        file: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+struct Table {
+    file: PathBuf,
+    text: String,
+}
+
+/// Runs the scene at `scene_file` and writes its probes into `out_dir` (created if needed).
+/// `progress` is called after every rigid step with (steps done, total steps).
+pub fn run_scene(
+    scene_file: &Path,
+    out_dir: &Path,
+    options: &ModelOptions,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<SceneSummary, SceneRunError> {
+    let file = SceneFile::load(scene_file)?;
+    let mut scene = Scene::build(file, options)?;
+    let probes = scene.file().probes.clone();
+    let mut muscles: Vec<(String, Table)> = Vec::new();
+    for name in &probes.muscles {
+        let handle = scene
+            .muscle(name)
+            .expect("checked when the scene was built");
+        let model = scene.muscles().get(handle).expect("in the set").model();
+        let mut text =
+            String::from("time_s,path_length_m,path_velocity_m_per_s,activation,force_n");
+        for s in model.state_names() {
+            text.push(',');
+            text.push_str(s);
+        }
+        text.push('\n');
+        muscles.push((
+            name.clone(),
+            Table {
+                file: out_dir.join(format!("muscle_{name}.csv")),
+                text,
+            },
+        ));
+    }
+    let mut bodies: Vec<(String, Table)> = probes
+        .bodies
+        .iter()
+        .map(|name| {
+            let text = "time_s,x_m,y_m,z_m,qx,qy,qz,qw\n".to_string();
+            (
+                name.clone(),
+                Table {
+                    file: out_dir.join(format!("body_{name}.csv")),
+                    text,
+                },
+            )
+        })
+        .collect();
+    let mut joints: Vec<(String, Table)> = probes
+        .joints
+        .iter()
+        .map(|name| {
+            let unit = match scene.skeleton().joint(name).map(|j| j.kind) {
+                Some(JointKind::Prismatic) => "m",
+                _ => "rad",
+            };
+            let text = format!("time_s,coordinate_{unit}\n");
+            (
+                name.clone(),
+                Table {
+                    file: out_dir.join(format!("joint_{name}.csv")),
+                    text,
+                },
+            )
+        })
+        .collect();
+    let total = scene.total_steps();
+    record(&scene, &mut muscles, &mut bodies, &mut joints);
+    for n in 1..=total {
+        scene.step()?;
+        if n % probes.every == 0 {
+            record(&scene, &mut muscles, &mut bodies, &mut joints);
+        }
+        progress(n, total);
+    }
+    std::fs::create_dir_all(out_dir).map_err(|e| SceneRunError::Output {
+        file: out_dir.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let mut files = Vec::new();
+    for (_, table) in muscles.iter().chain(&bodies).chain(&joints) {
+        std::fs::write(&table.file, &table.text).map_err(|e| SceneRunError::Output {
+            file: table.file.clone(),
+            message: e.to_string(),
+        })?;
+        files.push(table.file.clone());
+    }
+    Ok(SceneSummary {
+        steps: total,
+        files,
+    })
+}
+
+fn record(
+    scene: &Scene,
+    muscles: &mut [(String, Table)],
+    bodies: &mut [(String, Table)],
+    joints: &mut [(String, Table)],
+) {
+    let t = scene.time_s();
+    for (name, table) in muscles.iter_mut() {
+        let handle = scene
+            .muscle(name)
+            .expect("checked when the scene was built");
+        let actuator = scene.muscles().get(handle).expect("in the set");
+        let (Some(input), Some(output)) = (actuator.last_input(), actuator.last_output()) else {
+            continue;
+        };
+        let values = [
+            input.time_s,
+            input.path_length_m,
+            input.path_velocity_m_per_s,
+            output.activation,
+            output.force_n.unwrap_or(0.0),
+        ];
+        let row = values.iter().chain(actuator.model().state());
+        push_row(&mut table.text, row);
+    }
+    for (name, table) in bodies.iter_mut() {
+        let pose = scene
+            .link_pose(name)
+            .expect("checked when the scene was built");
+        let p = pose.translation_m;
+        let q = pose.rotation;
+        push_row(
+            &mut table.text,
+            [t, p.x, p.y, p.z, q.x, q.y, q.z, q.w].iter(),
+        );
+    }
+    for (name, table) in joints.iter_mut() {
+        let q = scene
+            .joint_coordinate(name)
+            .expect("checked when the scene was built");
+        push_row(&mut table.text, [t, q].iter());
+    }
+}
+
+fn push_row<'a>(text: &mut String, values: impl Iterator<Item = &'a f64>) {
+    for (i, v) in values.enumerate() {
+        if i > 0 {
+            text.push(',');
+        }
+        let _ = write!(text, "{v}");
+    }
+    text.push('\n');
+}

@@ -1,0 +1,200 @@
+//! `musclebench scene` end to end: the benchmark rig scene against `simulate` on the same
+//! input, and the errors of bad scenes.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn musclebench(args: &[&str]) -> (bool, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_musclebench"))
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        output.status.success(),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// Runs the rig scene of `model` and `simulate` on the matching example input; every row's
+/// force agrees within 1e-3 of the trial's peak force, and the columns are the same.
+fn rig_matches_simulate(model: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let root = workspace();
+    let scene = root.join(format!(
+        "scenes/benchmark/hl2002_stretch_9mm_9mmps_{model}.toml"
+    ));
+    let input = root.join(format!(
+        "examples/inputs/hl2002_stretch_9mm_9mmps_{model}.csv"
+    ));
+    let params = root.join("models/catsoleus/hl2002.toml");
+    let simulated = dir.path().join("simulate.csv");
+    let scene_out = dir.path().join("scene");
+    let (ok, _, err) = musclebench(&[
+        "scene",
+        scene.to_str().unwrap(),
+        "--out",
+        scene_out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = musclebench(&[
+        "simulate",
+        "--model",
+        model,
+        "--params",
+        params.to_str().unwrap(),
+        "--input",
+        input.to_str().unwrap(),
+        "--out",
+        simulated.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let (rig_header, rig) = read_csv(&scene_out.join("muscle_soleus.csv"));
+    let (sim_header, sim) = read_csv(&simulated);
+    assert_eq!(rig_header, sim_header);
+    assert_eq!(rig.len(), sim.len());
+    let peak = sim.iter().map(|r| r[4]).fold(0.0, f64::max);
+    assert!(peak > 10.0);
+    for (r, s) in rig.iter().zip(&sim) {
+        assert!((r[0] - s[0]).abs() < 1e-9, "times {} vs {}", r[0], s[0]);
+        assert!(
+            (r[1] - s[1]).abs() < 1e-8,
+            "length at {}: {} vs {}",
+            s[0],
+            r[1],
+            s[1]
+        );
+        assert!(
+            (r[4] - s[4]).abs() <= 1e-3 * peak,
+            "force at {} s: rig {} vs simulate {}",
+            s[0],
+            r[4],
+            s[4]
+        );
+    }
+    // The joint probe follows the driver: +9 mm at the end of the ramp.
+    let (_, joint) = read_csv(&scene_out.join("joint_slide.csv"));
+    assert!((joint[3380][1] - 0.009).abs() < 1e-8);
+}
+
+#[test]
+fn mat156_rig_scene_matches_simulate() {
+    rig_matches_simulate("mat156");
+}
+
+/// A copy of the MAT_156 rig scene in a temporary directory, with `edit` applied to its text
+/// (and the URDF and parameter paths made absolute).
+fn broken_scene(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    let root = workspace().canonicalize().unwrap();
+    let text =
+        std::fs::read_to_string(root.join("scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml"))
+            .unwrap()
+            .replace(
+                "\"rig.urdf\"",
+                &format!("\"{}\"", root.join("scenes/benchmark/rig.urdf").display()),
+            )
+            .replace(
+                "\"../../models/catsoleus/hl2002.toml\"",
+                &format!(
+                    "\"{}\"",
+                    root.join("models/catsoleus/hl2002.toml").display()
+                ),
+            );
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+fn scene_error(edit: impl Fn(String) -> String) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = broken_scene(dir.path(), edit);
+    let out = dir.path().join("out");
+    let (ok, _, err) = musclebench(&[
+        "scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!ok, "accepted");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(!out.exists(), "output written for a bad scene");
+    err
+}
+
+#[test]
+fn scene_errors() {
+    let err = scene_error(|t| t.replace("link = \"carriage\"", "link = \"carriag\""));
+    assert!(
+        err.contains("muscle `soleus`, path point 1: the URDF has no link `carriag`"),
+        "{err}"
+    );
+    let err = scene_error(|t| t.replace("model = \"mat156\"", "model = \"hill\""));
+    assert!(
+        err.contains("[muscles[0]] `model`") && err.contains("found \"hill\""),
+        "{err}"
+    );
+    let err = scene_error(|t| t.replace("time_step_s = 0.001", "time_step_s = -0.001"));
+    assert!(err.contains("`time_step_s` = -0.001 is outside"), "{err}");
+    let err = scene_error(|t| t.replace("joint = \"slide\"", "joint = \"hinge\""));
+    assert!(
+        err.contains("driver of joint `hinge`: the URDF has no joint `hinge`"),
+        "{err}"
+    );
+    let err = scene_error(|t| {
+        t.replace(
+            "point_m = [0.0, 0.0, 0.0]",
+            "point_m = [-0.0452658, 0.0, 0.0]",
+        )
+    });
+    assert!(err.contains("has zero length"), "{err}");
+    let err = scene_error(|t| {
+        t.replace(
+            "solver_iterations = 1\n",
+            "solver_iterations = 1\ncolour = 2\n",
+        )
+    });
+    assert!(err.contains("unknown field `colour`"), "{err}");
+    // A parameter file that fails validation.
+    let dir = tempfile::tempdir().unwrap();
+    let params = std::fs::read_to_string(workspace().join("models/catsoleus/hl2002.toml"))
+        .unwrap()
+        .replacen("damping_n_s = 0.0", "damping_n_s = -1.0", 1);
+    let bad_params = dir.path().join("bad.toml");
+    std::fs::write(&bad_params, params).unwrap();
+    let bad = bad_params.display().to_string();
+    let err = scene_error(move |t| {
+        let start = t.find("parameters = ").unwrap();
+        let end = start + t[start..].find('\n').unwrap();
+        format!("{}parameters = \"{bad}\"{}", &t[..start], &t[end..])
+    });
+    assert!(
+        err.contains("bad.toml: [mat156] `damping_n_s` = -1 is outside [0, inf)"),
+        "{err}"
+    );
+    // A malformed URDF.
+    let dir2 = tempfile::tempdir().unwrap();
+    let urdf = dir2.path().join("broken.urdf");
+    std::fs::write(&urdf, "<robot name=\"x\"><link name=\"ground\">").unwrap();
+    let urdf_path = urdf.display().to_string();
+    let err = scene_error(move |t| {
+        let start = t.find("urdf = ").unwrap();
+        let end = start + t[start..].find('\n').unwrap();
+        format!("{}urdf = \"{urdf_path}\"{}", &t[..start], &t[end..])
+    });
+    assert!(err.contains("broken.urdf: not a valid URDF"), "{err}");
+}

@@ -1,0 +1,730 @@
+//! Scene files: a URDF skeleton, muscles along paths on its links, what drives them, and what
+//! to record; read, validated, built into a Rapier world and stepped.
+//!
+//! The schema (TOML; paths are relative to the scene file; every field is required unless
+//! marked optional, and unknown fields are errors):
+//!
+//! ```toml
+//! description = "one-muscle benchmark rig"
+//! urdf = "rig.urdf"
+//! joint_model = "impulse"          # or "multibody"
+//! fixed_root = true                # the URDF root links are fixed bodies
+//! gravity_m_per_s2 = [0.0, 0.0, 0.0]
+//! time_step_s = 0.001              # rigid step; a whole multiple of every model's step
+//! duration_s = 13.38
+//! solver_iterations = 4            # Rapier substeps per rigid step
+//!
+//! [[muscles]]
+//! name = "soleus"
+//! model = "vexat"                  # mat156 | ehtm | vexat
+//! parameters = "../../models/catsoleus/hl2002.toml"
+//! path = [ { link = "ground", point_m = [-0.0817025, 0.0, 0.0] },
+//!          { link = "carriage", point_m = [0.0, 0.0, 0.0] } ]
+//! [muscles.control]
+//! kind = "activation"              # or "excitation"
+//! waveform = "piecewise_linear"    # see below
+//! time_s = [0.0, 0.949, 0.95, 13.38]
+//! value = [0.0, 0.0, 1.0, 1.0]
+//!
+//! [[drivers]]                      # optional: kinematic joint drivers
+//! joint = "slide"                  # a prismatic or revolute URDF joint whose parent is fixed
+//! waveform = "ramp"
+//! from = 0.0
+//! to = 0.009
+//! start_s = 2.38
+//! end_s = 3.38
+//!
+//! [probes]
+//! bodies = ["carriage"]            # link names: pose every recorded step
+//! joints = ["slide"]               # joint names: coordinate every recorded step
+//! muscles = ["soleus"]             # muscle names: inputs, activation, force, states
+//! every = 1                        # record every N rigid steps
+//! ```
+//!
+//! Waveforms (for controls and drivers): `hold` (`value`), `ramp` (`from`, `to`, `start_s`,
+//! `end_s`), `sine` (`offset`, `amplitude`, `frequency_hz`, `start_s`), `piecewise_linear`
+//! (`time_s`, `value`: linear between samples, held beyond), `csv` (`file`, `column`: a CSV with
+//! a `time_s` column, used piecewise linearly). Control values must lie in `[0, 1]`.
+
+use std::path::{Path, PathBuf};
+
+use muscle::curves::LinearCurve;
+use muscle::params::{Bounds, TableReader};
+use muscle::stepping::ControlKind;
+use muscle::{ModelKind, ModelOptions, ParamError, build_model};
+use rapier3d::dynamics::{RigidBodyHandle, RigidBodyType};
+use rapier3d::math::Vector;
+use rapier3d::math::glamx::glam::DVec3;
+use rapier3d::prelude::PhysicsWorld;
+
+use crate::control::ControlSource;
+use crate::convert::{PoseF64, pose_to_f64};
+use crate::error::ActuatorError;
+use crate::path::{BodyMotion, MusclePath, PathPoint};
+use crate::set::{KinematicHint, MuscleHandle, MuscleSet};
+use crate::skeleton::{JointKind, JointModel, Skeleton, SkeletonError, SkeletonJoint, compose};
+use crate::waveform::Waveform;
+
+/// Why a scene could not be read, built or stepped. Messages name the scene file.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// A field of the scene file is missing, unknown, of the wrong type or out of range.
+    #[error(transparent)]
+    Field(#[from] ParamError),
+    /// The URDF cannot be loaded.
+    #[error("{scene}: {source}")]
+    Skeleton {
+        /// The scene file.
+        scene: PathBuf,
+        /// The loader's error.
+        #[source]
+        source: SkeletonError,
+    },
+    /// A link name that the URDF does not have.
+    #[error("{scene}: {context}: the URDF has no link `{link}`")]
+    UnknownLink {
+        /// The scene file.
+        scene: PathBuf,
+        /// Where the name is used (e.g. `muscle soleus, path point 1`).
+        context: String,
+        /// The name.
+        link: String,
+    },
+    /// A joint name that the URDF does not have, or one that cannot be driven.
+    #[error("{scene}: {context}: {problem}")]
+    Joint {
+        /// The scene file.
+        scene: PathBuf,
+        /// Where the joint is used.
+        context: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A probe naming a muscle the scene does not define.
+    #[error("{scene}: [probes] muscles: no muscle `{muscle}` in the scene")]
+    UnknownMuscle {
+        /// The scene file.
+        scene: PathBuf,
+        /// The name.
+        muscle: String,
+    },
+    /// A muscle's model cannot be built (unknown model, parameter file invalid).
+    #[error("{scene}: muscle `{muscle}`: {message}")]
+    Model {
+        /// The scene file.
+        scene: PathBuf,
+        /// The muscle.
+        muscle: String,
+        /// The model's or parameter file's message.
+        message: String,
+    },
+    /// A CSV waveform file that cannot be used.
+    #[error("{file}: {message}")]
+    Csv {
+        /// The CSV file.
+        file: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A muscle actuator error (bad path, stepping failure).
+    #[error("{scene}: {source}")]
+    Actuator {
+        /// The scene file.
+        scene: PathBuf,
+        /// The actuator's error.
+        #[source]
+        source: ActuatorError,
+    },
+}
+
+/// A muscle of a scene file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MuscleSpec {
+    /// Its name.
+    pub name: String,
+    /// The model.
+    pub model: ModelKind,
+    /// The parameter file (resolved against the scene's directory).
+    pub parameters: PathBuf,
+    /// Path points: link name and point in the link frame, m.
+    pub path: Vec<(String, [f64; 3])>,
+    /// What drives its activation or excitation.
+    pub control_kind: ControlKind,
+    /// The control's time course.
+    pub control: Waveform,
+}
+
+/// A kinematic joint driver of a scene file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriverSpec {
+    /// The URDF joint.
+    pub joint: String,
+    /// Its coordinate against time (rad or m).
+    pub waveform: Waveform,
+}
+
+/// What a scene records.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ProbeSpec {
+    /// Links whose poses are recorded.
+    pub bodies: Vec<String>,
+    /// Joints whose coordinates are recorded.
+    pub joints: Vec<String>,
+    /// Muscles whose inputs, outputs and states are recorded.
+    pub muscles: Vec<String>,
+    /// Record every `every` rigid steps (the first record is at t = 0).
+    pub every: usize,
+}
+
+/// A scene file, read and validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneFile {
+    /// The scene file.
+    pub path: PathBuf,
+    /// What the scene is.
+    pub description: String,
+    /// The URDF (resolved against the scene's directory).
+    pub urdf: PathBuf,
+    /// Impulse or multibody joints.
+    pub joint_model: JointModel,
+    /// Whether the URDF root links are fixed.
+    pub fixed_root: bool,
+    /// Gravity, m/s².
+    pub gravity_m_per_s2: [f64; 3],
+    /// Rigid time step, s.
+    pub time_step_s: f64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Rapier solver substeps per rigid step.
+    pub solver_iterations: usize,
+    /// The muscles.
+    pub muscles: Vec<MuscleSpec>,
+    /// Kinematic joint drivers.
+    pub drivers: Vec<DriverSpec>,
+    /// What to record.
+    pub probes: ProbeSpec,
+}
+
+impl SceneFile {
+    /// Reads and validates the scene file at `path` (not yet the URDF or parameter files; see
+    /// [`Scene::build`]).
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
+        let path = path.as_ref().to_path_buf();
+        let text = std::fs::read_to_string(&path).map_err(|source| ParamError::Io {
+            file: path.clone(),
+            source,
+        })?;
+        let root: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| ParamError::Syntax {
+                file: path.clone(),
+                message: e
+                    .to_string()
+                    .lines()
+                    .map(str::trim)
+                    .filter(|l| !l.is_empty() && *l != "|")
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            })?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut top = TableReader::new(&path, "", &root);
+        let description = top.string("description")?.to_string();
+        let urdf = dir.join(top.string("urdf")?);
+        let joint_model = match top.string("joint_model")? {
+            "impulse" => JointModel::Impulse,
+            "multibody" => JointModel::Multibody,
+            other => {
+                return Err(top
+                    .out_of_range(
+                        "joint_model",
+                        f64::NAN,
+                        format!("\"impulse\" or \"multibody\" (found \"{other}\")"),
+                    )
+                    .into());
+            }
+        };
+        let fixed_root = top.boolean("fixed_root")?;
+        let gravity_m_per_s2 = top.vector3("gravity_m_per_s2", Bounds::Finite)?;
+        let time_step_s = top.number("time_step_s", Bounds::Within(1e-6, 0.1))?;
+        let duration_s = top.number("duration_s", Bounds::Positive)?;
+        let solver_iterations =
+            top.number("solver_iterations", Bounds::Within(1.0, 100.0))? as usize;
+        let mut muscles = Vec::new();
+        for mut m in top.tables("muscles")? {
+            muscles.push(read_muscle(&mut m, &dir)?);
+            m.finish()?;
+        }
+        let mut drivers = Vec::new();
+        if top.contains("drivers") {
+            for mut d in top.tables("drivers")? {
+                let joint = d.string("joint")?.to_string();
+                let waveform = read_waveform(&mut d, &dir)?;
+                d.finish()?;
+                drivers.push(DriverSpec { joint, waveform });
+            }
+        }
+        let mut p = top.table("probes")?;
+        let probes = ProbeSpec {
+            bodies: p.strings("bodies")?.into_iter().map(String::from).collect(),
+            joints: p.strings("joints")?.into_iter().map(String::from).collect(),
+            muscles: p
+                .strings("muscles")?
+                .into_iter()
+                .map(String::from)
+                .collect(),
+            every: p.number("every", Bounds::Within(1.0, 1e9))? as usize,
+        };
+        p.finish()?;
+        top.finish()?;
+        Ok(Self {
+            path,
+            description,
+            urdf,
+            joint_model,
+            fixed_root,
+            gravity_m_per_s2,
+            time_step_s,
+            duration_s,
+            solver_iterations,
+            muscles,
+            drivers,
+            probes,
+        })
+    }
+}
+
+fn read_muscle(m: &mut TableReader<'_>, dir: &Path) -> Result<MuscleSpec, SceneError> {
+    let name = m.string("name")?.to_string();
+    let model_name = m.string("model")?;
+    let model = ModelKind::from_name(model_name).ok_or_else(|| {
+        m.out_of_range(
+            "model",
+            f64::NAN,
+            format!("mat156, ehtm or vexat (found \"{model_name}\")"),
+        )
+    })?;
+    let parameters = dir.join(m.string("parameters")?);
+    let mut path = Vec::new();
+    for mut point in m.tables("path")? {
+        let link = point.string("link")?.to_string();
+        let local = point.vector3("point_m", Bounds::Finite)?;
+        point.finish()?;
+        path.push((link, local));
+    }
+    let mut c = m.table("control")?;
+    let control_kind = match c.string("kind")? {
+        "activation" => ControlKind::Activation,
+        "excitation" => ControlKind::Excitation,
+        other => {
+            return Err(c
+                .out_of_range(
+                    "kind",
+                    f64::NAN,
+                    format!("\"activation\" or \"excitation\" (found \"{other}\")"),
+                )
+                .into());
+        }
+    };
+    let control = read_waveform(&mut c, dir)?;
+    let (low, high) = control.range();
+    if low < 0.0 || high > 1.0 {
+        return Err(c
+            .out_of_range(
+                "waveform",
+                if low < 0.0 { low } else { high },
+                "controls within [0, 1]",
+            )
+            .into());
+    }
+    c.finish()?;
+    Ok(MuscleSpec {
+        name,
+        model,
+        parameters,
+        path,
+        control_kind,
+        control,
+    })
+}
+
+fn read_waveform(t: &mut TableReader<'_>, dir: &Path) -> Result<Waveform, SceneError> {
+    Ok(match t.string("waveform")? {
+        "hold" => Waveform::Hold {
+            value: t.number("value", Bounds::Finite)?,
+        },
+        "ramp" => {
+            let from = t.number("from", Bounds::Finite)?;
+            let to = t.number("to", Bounds::Finite)?;
+            let start_s = t.number("start_s", Bounds::Finite)?;
+            let end_s = t.number("end_s", Bounds::Finite)?;
+            if end_s <= start_s {
+                return Err(t
+                    .out_of_range("end_s", end_s, format!("times after start_s = {start_s}"))
+                    .into());
+            }
+            Waveform::Ramp {
+                from,
+                to,
+                start_s,
+                end_s,
+            }
+        }
+        "sine" => Waveform::Sine {
+            offset: t.number("offset", Bounds::Finite)?,
+            amplitude: t.number("amplitude", Bounds::Finite)?,
+            frequency_hz: t.number("frequency_hz", Bounds::NonNegative)?,
+            start_s: t.number("start_s", Bounds::Finite)?,
+        },
+        "piecewise_linear" => {
+            let time = t.numbers("time_s", Bounds::Finite)?;
+            let value = t.numbers("value", Bounds::Finite)?;
+            if time.len() != value.len() || time.len() < 2 {
+                return Err(t
+                    .length_error(
+                        "value",
+                        value.len(),
+                        format!("{} (as `time_s`, at least 2)", time.len()),
+                    )
+                    .into());
+            }
+            if let Some(i) = (1..time.len()).find(|&i| time[i] < time[i - 1]) {
+                return Err(t
+                    .out_of_range(&format!("time_s[{i}]"), time[i], "non-decreasing times")
+                    .into());
+            }
+            Waveform::PiecewiseLinear(
+                LinearCurve::new(time, value)
+                    .map_err(|e| t.out_of_range("time_s", f64::NAN, e.to_string()))?,
+            )
+        }
+        "csv" => {
+            let file = dir.join(t.string("file")?);
+            let column = t.string("column")?;
+            Waveform::PiecewiseLinear(read_csv_waveform(&file, column)?)
+        }
+        other => {
+            return Err(t
+                .out_of_range(
+                    "waveform",
+                    f64::NAN,
+                    format!("hold, ramp, sine, piecewise_linear or csv (found \"{other}\")"),
+                )
+                .into());
+        }
+    })
+}
+
+/// Reads the `time_s` column and `column` of a CSV file as a piecewise-linear curve.
+fn read_csv_waveform(file: &Path, column: &str) -> Result<LinearCurve, SceneError> {
+    let csv_error = |message: String| SceneError::Csv {
+        file: file.to_path_buf(),
+        message,
+    };
+    let text = std::fs::read_to_string(file).map_err(|e| csv_error(format!("cannot read: {e}")))?;
+    let mut lines = text.lines().enumerate();
+    let header: Vec<&str> = lines
+        .next()
+        .map(|(_, l)| l.split(',').map(str::trim).collect())
+        .unwrap_or_default();
+    let index = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| csv_error(format!("missing column `{name}`")))
+    };
+    let (ti, vi) = (index("time_s")?, index(column)?);
+    let (mut time, mut value) = (Vec::new(), Vec::new());
+    for (n, line) in lines {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let parse = |i: usize, name: &str| {
+            fields
+                .get(i)
+                .and_then(|f| f.parse::<f64>().ok())
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    csv_error(format!(
+                        "line {}, column `{name}`: not a finite number",
+                        n + 1
+                    ))
+                })
+        };
+        time.push(parse(ti, "time_s")?);
+        value.push(parse(vi, column)?);
+    }
+    LinearCurve::new(time, value).map_err(|e| csv_error(e.to_string()))
+}
+
+/// A kinematic joint driver, built.
+#[derive(Debug, Clone)]
+struct Driver {
+    joint: SkeletonJoint,
+    parent_pose: PoseF64,
+    child: RigidBodyHandle,
+    waveform: Waveform,
+}
+
+impl Driver {
+    /// Exact pose and velocity of the child link at `time_s`.
+    fn motion(&self, time_s: f64) -> BodyMotion {
+        let q = self.waveform.value(time_s);
+        let rate = self.waveform.derivative(time_s);
+        let pose = compose(&self.parent_pose, &self.joint.child_in_parent(q));
+        let axis_world = self.parent_pose.rotation * (self.joint.origin.rotation * self.joint.axis);
+        match self.joint.kind {
+            JointKind::Prismatic => BodyMotion::exact(pose, axis_world * rate, DVec3::ZERO),
+            _ => BodyMotion::exact(pose, DVec3::ZERO, axis_world * rate),
+        }
+    }
+}
+
+/// A scene built into a Rapier world, ready to step.
+pub struct Scene {
+    file: SceneFile,
+    /// The Rapier world (public, as Rapier's own `PhysicsWorld` fields are).
+    pub world: PhysicsWorld,
+    skeleton: Skeleton,
+    muscles: MuscleSet,
+    muscle_handles: Vec<(String, MuscleHandle)>,
+    drivers: Vec<Driver>,
+    step: usize,
+}
+
+impl Scene {
+    /// Loads the URDF, builds every muscle's model from its parameter file, checks every name,
+    /// and places driven links at their start poses.
+    pub fn build(file: SceneFile, options: &ModelOptions) -> Result<Self, SceneError> {
+        let scene = file.path.clone();
+        let mut world = PhysicsWorld::new();
+        let [gx, gy, gz] = file.gravity_m_per_s2;
+        world.gravity = Vector::new(gx as f32, gy as f32, gz as f32);
+        world.integration_parameters.dt = file.time_step_s as f32;
+        world.integration_parameters.num_solver_iterations = file.solver_iterations;
+        let skeleton = Skeleton::load(
+            &file.urdf,
+            file.joint_model,
+            file.fixed_root,
+            &mut world.bodies,
+            &mut world.colliders,
+            &mut world.impulse_joints,
+            &mut world.multibody_joints,
+        )
+        .map_err(|source| SceneError::Skeleton {
+            scene: scene.clone(),
+            source,
+        })?;
+        let link = |name: &str, context: String| {
+            skeleton.link(name).ok_or_else(|| SceneError::UnknownLink {
+                scene: scene.clone(),
+                context,
+                link: name.to_string(),
+            })
+        };
+        // Drivers first, so muscles see the driven poses.
+        let mut drivers = Vec::new();
+        for d in &file.drivers {
+            let context = format!("driver of joint `{}`", d.joint);
+            let joint_error = |problem: String| SceneError::Joint {
+                scene: scene.clone(),
+                context: context.clone(),
+                problem,
+            };
+            let joint = skeleton
+                .joint(&d.joint)
+                .ok_or_else(|| joint_error(format!("the URDF has no joint `{}`", d.joint)))?
+                .clone();
+            if joint.kind == JointKind::Other {
+                return Err(joint_error(
+                    "only prismatic and revolute joints can be driven".into(),
+                ));
+            }
+            let parent = link(&joint.parent, context.clone())?;
+            let child = link(&joint.child, context.clone())?;
+            if !world.bodies[parent].is_fixed() {
+                return Err(joint_error(format!(
+                    "its parent link `{}` must be fixed (set fixed_root, or drive the parent's own joint)",
+                    joint.parent
+                )));
+            }
+            let parent_pose = pose_to_f64(world.bodies[parent].position());
+            let driver = Driver {
+                joint,
+                parent_pose,
+                child,
+                waveform: d.waveform.clone(),
+            };
+            let start = driver.motion(0.0).pose.to_rapier();
+            let body = &mut world.bodies[child];
+            body.set_body_type(RigidBodyType::KinematicPositionBased, true);
+            body.set_position(start, true);
+            drivers.push(driver);
+        }
+        let mut muscles = MuscleSet::new();
+        let mut muscle_handles = Vec::new();
+        for m in &file.muscles {
+            let mut points = Vec::new();
+            for (i, (link_name, local)) in m.path.iter().enumerate() {
+                let body = link(link_name, format!("muscle `{}`, path point {i}", m.name))?;
+                points.push(PathPoint {
+                    body,
+                    local_m: DVec3::from_array(*local),
+                });
+            }
+            let model_error = |message: String| SceneError::Model {
+                scene: scene.clone(),
+                muscle: m.name.clone(),
+                message,
+            };
+            let parameters = muscle::params::ParameterFile::load(&m.parameters)
+                .map_err(|e| model_error(e.to_string()))?;
+            let model = build_model(m.model, &parameters, options)
+                .map_err(|e| model_error(e.to_string()))?;
+            let path = MusclePath::new(&m.name, points, &world.bodies).map_err(|source| {
+                SceneError::Actuator {
+                    scene: scene.clone(),
+                    source,
+                }
+            })?;
+            let control = ControlSource::Waveform {
+                kind: m.control_kind,
+                waveform: m.control.clone(),
+            };
+            let handle = muscles.insert(crate::actuator::MuscleActuator::new(
+                m.name.clone(),
+                path,
+                model,
+                control,
+            ));
+            muscle_handles.push((m.name.clone(), handle));
+        }
+        for name in &file.probes.bodies {
+            link(name, "[probes] bodies".to_string())?;
+        }
+        for name in &file.probes.joints {
+            if skeleton.joint(name).is_none() {
+                return Err(SceneError::Joint {
+                    scene: scene.clone(),
+                    context: "[probes] joints".to_string(),
+                    problem: format!("the URDF has no joint `{name}`"),
+                });
+            }
+        }
+        for name in &file.probes.muscles {
+            if !muscle_handles.iter().any(|(n, _)| n == name) {
+                return Err(SceneError::UnknownMuscle {
+                    scene: scene.clone(),
+                    muscle: name.clone(),
+                });
+            }
+        }
+        let mut built = Self {
+            file,
+            world,
+            skeleton,
+            muscles,
+            muscle_handles,
+            drivers,
+            step: 0,
+        };
+        built.give_hints(0.0);
+        let (bodies, colliders) = (&mut built.world.bodies, &built.world.colliders);
+        built
+            .muscles
+            .initialize(bodies, colliders)
+            .map_err(|source| SceneError::Actuator { scene, source })?;
+        Ok(built)
+    }
+
+    fn give_hints(&mut self, time_s: f64) {
+        let dt = self.file.time_step_s;
+        for d in &self.drivers {
+            let next = d.motion(time_s + dt).pose;
+            self.world.bodies[d.child].set_next_kinematic_position(next.to_rapier());
+            self.muscles.set_kinematic_hint(
+                d.child,
+                KinematicHint {
+                    now: d.motion(time_s),
+                    next_pose: Some(next),
+                },
+            );
+        }
+    }
+
+    /// The scene file.
+    pub fn file(&self) -> &SceneFile {
+        &self.file
+    }
+
+    /// The skeleton (link and joint names).
+    pub fn skeleton(&self) -> &Skeleton {
+        &self.skeleton
+    }
+
+    /// The muscles.
+    pub fn muscles(&self) -> &MuscleSet {
+        &self.muscles
+    }
+
+    /// The handle of the muscle called `name`.
+    pub fn muscle(&self, name: &str) -> Option<MuscleHandle> {
+        self.muscle_handles
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, h)| *h)
+    }
+
+    /// Number of rigid steps taken.
+    pub fn steps_taken(&self) -> usize {
+        self.step
+    }
+
+    /// Number of rigid steps in the scene's duration.
+    pub fn total_steps(&self) -> usize {
+        (self.file.duration_s / self.file.time_step_s + 1e-9).floor() as usize
+    }
+
+    /// Time of the scene, s.
+    pub fn time_s(&self) -> f64 {
+        self.step as f64 * self.file.time_step_s
+    }
+
+    /// One rigid step: driver poses and hints, muscle sub-steps and forces, the rigid step.
+    pub fn step(&mut self) -> Result<(), SceneError> {
+        let t = self.time_s();
+        self.give_hints(t);
+        // Time as n·dt, so that it does not drift by repeated addition.
+        self.muscles.set_time_s(t);
+        let (bodies, colliders) = (&mut self.world.bodies, &self.world.colliders);
+        self.muscles
+            .step(bodies, colliders, self.file.time_step_s)
+            .map_err(|source| SceneError::Actuator {
+                scene: self.file.path.clone(),
+                source,
+            })?;
+        self.world.step();
+        self.step += 1;
+        // Driven links sit exactly where their driver puts them.
+        let t = self.time_s();
+        for d in &self.drivers {
+            let pose = d.motion(t).pose.to_rapier();
+            self.world.bodies[d.child].set_position(pose, false);
+        }
+        Ok(())
+    }
+
+    /// The pose of a link's body in `f64` (widened from Rapier), or `None` for an unknown link.
+    pub fn link_pose(&self, link: &str) -> Option<PoseF64> {
+        let handle = self.skeleton.link(link)?;
+        Some(pose_to_f64(self.world.bodies[handle].position()))
+    }
+
+    /// The coordinate of a joint (rad or m) from its links' current poses.
+    pub fn joint_coordinate(&self, joint: &str) -> Option<f64> {
+        let j = self.skeleton.joint(joint)?;
+        let parent = self.link_pose(&j.parent)?;
+        let child = self.link_pose(&j.child)?;
+        Some(j.coordinate(&parent, &child))
+    }
+}

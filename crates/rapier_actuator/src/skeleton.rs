@@ -1,0 +1,216 @@
+//! Skeletons from URDF: the bodies and joints of `rapier3d-urdf`, with the link and joint names
+//! a scene refers to.
+
+use std::path::{Path, PathBuf};
+
+use rapier3d::dynamics::{
+    ImpulseJointSet, MultibodyJointSet, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
+};
+use rapier3d::geometry::ColliderSet;
+use rapier3d::math::glamx::glam::{DQuat, DVec3, EulerRot};
+use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+
+use crate::convert::PoseF64;
+
+/// How the URDF joints become Rapier joints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointModel {
+    /// Impulse joints: full coordinates, constraints solved with impulses.
+    Impulse,
+    /// Multibody joints: reduced coordinates.
+    Multibody,
+}
+
+/// The type of a URDF joint, as far as drivers and probes need it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the axis (`revolute` or `continuous`).
+    Revolute,
+    /// Translation along the axis.
+    Prismatic,
+    /// Anything else (fixed, floating, planar, spherical).
+    Other,
+}
+
+/// A joint of the skeleton.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkeletonJoint {
+    /// The URDF joint name.
+    pub name: String,
+    /// Its type.
+    pub kind: JointKind,
+    /// The parent link's name.
+    pub parent: String,
+    /// The child link's name.
+    pub child: String,
+    /// The joint frame in the parent link's frame (the URDF `<origin>`).
+    pub origin: PoseF64,
+    /// The unit joint axis in the joint frame.
+    pub axis: DVec3,
+    /// The URDF lower and upper limits (rad or m; both 0 when the URDF gives none).
+    pub limits: [f64; 2],
+}
+
+impl SkeletonJoint {
+    /// The child link's frame in the parent link's frame at joint coordinate `q`
+    /// (rad for a revolute joint, m for a prismatic one).
+    pub fn child_in_parent(&self, q: f64) -> PoseF64 {
+        let motion = match self.kind {
+            JointKind::Revolute => PoseF64 {
+                rotation: DQuat::from_axis_angle(self.axis, q),
+                translation_m: DVec3::ZERO,
+            },
+            JointKind::Prismatic => PoseF64::from_translation(self.axis * q),
+            JointKind::Other => PoseF64::IDENTITY,
+        };
+        compose(&self.origin, &motion)
+    }
+
+    /// The joint coordinate that puts `child` at its pose relative to `parent`: the angle about
+    /// the axis of the relative rotation, or the displacement along the axis.
+    pub fn coordinate(&self, parent: &PoseF64, child: &PoseF64) -> f64 {
+        let frame = compose(parent, &self.origin);
+        let inverse = frame.rotation.inverse();
+        match self.kind {
+            JointKind::Revolute => {
+                let relative = inverse * child.rotation;
+                let along = DVec3::new(relative.x, relative.y, relative.z).dot(self.axis);
+                2.0 * along.atan2(relative.w)
+            }
+            JointKind::Prismatic => {
+                (inverse * (child.translation_m - frame.translation_m)).dot(self.axis)
+            }
+            JointKind::Other => 0.0,
+        }
+    }
+}
+
+/// `a ∘ b`: the pose `b` expressed in the frame of which `a` is a pose.
+pub fn compose(a: &PoseF64, b: &PoseF64) -> PoseF64 {
+    PoseF64 {
+        rotation: a.rotation * b.rotation,
+        translation_m: a.rotation * b.translation_m + a.translation_m,
+    }
+}
+
+/// Why a URDF could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum SkeletonError {
+    /// The URDF file cannot be read or parsed.
+    #[error("{file}: not a valid URDF: {message}")]
+    Urdf {
+        /// The file.
+        file: PathBuf,
+        /// The loader's message.
+        message: String,
+    },
+}
+
+/// A skeleton loaded from URDF into Rapier sets.
+#[derive(Debug, Clone)]
+pub struct Skeleton {
+    links: Vec<(String, RigidBodyHandle)>,
+    joints: Vec<SkeletonJoint>,
+}
+
+impl Skeleton {
+    /// Loads `urdf` into the sets. Every link becomes a body (links that are pure frames are
+    /// kept, so attachment frames can be named); `fixed_root` makes the root links fixed.
+    pub fn load(
+        urdf: &Path,
+        joint_model: JointModel,
+        fixed_root: bool,
+        bodies: &mut RigidBodySet,
+        colliders: &mut ColliderSet,
+        impulse_joints: &mut ImpulseJointSet,
+        multibody_joints: &mut MultibodyJointSet,
+    ) -> Result<Self, SkeletonError> {
+        let options = UrdfLoaderOptions {
+            make_roots_fixed: fixed_root,
+            squeeze_empty_fixed_links: false,
+            rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
+            ..UrdfLoaderOptions::default()
+        };
+        let (robot, raw) =
+            UrdfRobot::from_file(urdf, options, None).map_err(|e| SkeletonError::Urdf {
+                file: urdf.to_path_buf(),
+                message: format!("{e:#}").replace('\n', " "),
+            })?;
+        let link_indices: Vec<usize> = robot.links.iter().map(|l| l.urdf_link_index).collect();
+        let handles = match joint_model {
+            JointModel::Impulse => {
+                robot
+                    .insert_using_impulse_joints(bodies, colliders, impulse_joints)
+                    .links
+            }
+            JointModel::Multibody => {
+                robot
+                    .insert_using_multibody_joints(
+                        bodies,
+                        colliders,
+                        multibody_joints,
+                        UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+                    )
+                    .links
+            }
+        };
+        let links = link_indices
+            .iter()
+            .zip(&handles)
+            .map(|(&i, h)| (raw.links[i].name.clone(), h.body))
+            .collect();
+        let joints = raw
+            .joints
+            .iter()
+            .map(|j| {
+                let [x, y, z] = *j.axis.xyz;
+                let axis = DVec3::new(x, y, z);
+                let [roll, pitch, yaw] = *j.origin.rpy;
+                let [ox, oy, oz] = *j.origin.xyz;
+                SkeletonJoint {
+                    name: j.name.clone(),
+                    kind: match j.joint_type {
+                        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                            JointKind::Revolute
+                        }
+                        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                        _ => JointKind::Other,
+                    },
+                    parent: j.parent.link.clone(),
+                    child: j.child.link.clone(),
+                    origin: PoseF64 {
+                        rotation: DQuat::from_euler(EulerRot::ZYX, yaw, pitch, roll),
+                        translation_m: DVec3::new(ox, oy, oz),
+                    },
+                    axis: if axis.length() > 0.0 {
+                        axis.normalize()
+                    } else {
+                        DVec3::X
+                    },
+                    limits: [j.limit.lower, j.limit.upper],
+                }
+            })
+            .collect();
+        Ok(Self { links, joints })
+    }
+
+    /// The body of the link called `name`.
+    pub fn link(&self, name: &str) -> Option<RigidBodyHandle> {
+        self.links.iter().find(|(n, _)| n == name).map(|(_, h)| *h)
+    }
+
+    /// The link names and bodies, in URDF order.
+    pub fn links(&self) -> &[(String, RigidBodyHandle)] {
+        &self.links
+    }
+
+    /// The joint called `name`.
+    pub fn joint(&self, name: &str) -> Option<&SkeletonJoint> {
+        self.joints.iter().find(|j| j.name == name)
+    }
+
+    /// The joints, in URDF order.
+    pub fn joints(&self) -> &[SkeletonJoint] {
+        &self.joints
+    }
+}
