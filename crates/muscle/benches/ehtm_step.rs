@@ -1,12 +1,80 @@
-//! Placeholder until the ehtm model exists: criterion needs at least one function.
+//! Cost of one EHTM reference step (Δt = 5e-5 s) over the HL2002 9 mm at 9 mm/s
+//! active-lengthening trajectory (`ehtm_mat156.md` Part F): path lp0HL2002 until 2.38 s,
+//! +9 mm by 3.38 s, then held; excitation 0 → 1 over 0.949–0.95 s and 1 → 0 over
+//! 8.38–8.381 s, resampled at 100 points as LS-DYNA does (§1.1); 13.38 s in all.
+//!
+//! The inputs of every step are computed before timing; the timed loop only calls `step` with
+//! the state and the inputs in place. Each sample times a batch of consecutive steps and
+//! criterion divides by the batch size, so the reported time is per step.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use muscle::ehtm::{Ehtm, EhtmParams};
+use muscle::stepping::{ControlKind, Trajectory};
+use muscle::{MuscleInput, MuscleModel};
 
-fn placeholder(c: &mut Criterion) {
-    c.bench_function("ehtm_placeholder", |b| {
-        b.iter(|| std::hint::black_box(1.0_f64))
+/// The deck's inputs at every step `t_n = n·dt`, with the backward-difference path velocity.
+fn trial_inputs(lp0: f64, dt: f64) -> Vec<MuscleInput> {
+    let time = vec![0.0, 0.949, 0.95, 2.38, 3.38, 8.38, 8.381, 13.38];
+    let length = [0.0, 0.0, 0.0, 0.0, 0.009, 0.009, 0.009, 0.009].map(|d| lp0 + d);
+    let excitation = vec![0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0];
+    let trajectory = Trajectory::new(time, length.to_vec(), excitation, ControlKind::Excitation)
+        .expect("a valid trajectory")
+        .with_resampled_control(100);
+    let steps = (13.38 / dt).round() as usize;
+    let mut previous = trajectory.path_length_m(0.0);
+    (0..=steps)
+        .map(|n| {
+            let t = n as f64 * dt;
+            let l = trajectory.path_length_m(t);
+            let v = if n == 0 { 0.0 } else { (l - previous) / dt };
+            previous = l;
+            MuscleInput {
+                time_s: t,
+                path_length_m: l,
+                path_velocity_m_per_s: v,
+                control: trajectory.control(t),
+            }
+        })
+        .collect()
+}
+
+fn ehtm_step(c: &mut Criterion) {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/catsoleus/hl2002.toml"
+    );
+    let params = EhtmParams::load(file).expect("the HL2002 parameter file loads");
+    let dt = params.reference_time_step_s;
+    let inputs = trial_inputs(params.initial_path_length_m, dt);
+    let mut muscle = Ehtm::new(params);
+    muscle.initialize(&inputs[0]).expect("initialises");
+    let mut next = 1;
+    c.bench_function("ehtm_reference_step_hl2002_stretch", |b| {
+        b.iter_custom(|iterations| {
+            let mut elapsed = Duration::ZERO;
+            let mut remaining = iterations as usize;
+            while remaining > 0 {
+                if next == inputs.len() {
+                    // End of the trial: start it again, outside the timed batch.
+                    muscle.initialize(&inputs[0]).expect("initialises");
+                    next = 1;
+                }
+                let batch = remaining.min(inputs.len() - next);
+                let start = Instant::now();
+                for input in &inputs[next..next + batch] {
+                    black_box(muscle.step(black_box(input), dt).expect("steps"));
+                }
+                elapsed += start.elapsed();
+                next += batch;
+                remaining -= batch;
+            }
+            elapsed
+        })
     });
 }
 
-criterion_group!(benches, placeholder);
+criterion_group!(benches, ehtm_step);
 criterion_main!(benches);

@@ -4,9 +4,14 @@
 //! Siebert (2024), each numerically faithful to the implementation that produced the paper's
 //! numbers:
 //!
-//! * [`mat156`]: LS-DYNA's `*MAT_156` Hill model with a rigid tendon;
+//! * [`mat156`]: LS-DYNA's `*MAT_156` Hill model with a rigid tendon (`ehtm_mat156.md`
+//!   Part A);
+//! * [`ehtm`]: the extended Hill-type model with a viscoelastic tendon, as LS-DYNA user
+//!   material 41 (`ehtm_mat156.md` Part B);
+//! * [`vexat`]: the VEXAT model, viscoelastic cross-bridges and active titin, as LS-DYNA user
+//!   material 43 (`vexat.md`).
 //!
-//! with the EHTM and VEXAT to follow behind the same [`MuscleModel`] trait.
+//! All three implement the same [`MuscleModel`] trait; [`build_model`] builds one by name.
 //!
 //! A model sees a path length, a lengthening velocity and a control (activation or excitation)
 //! and returns the tension along the path ([`model`]). [`stepping`] drives a model with a

@@ -81,10 +81,14 @@ pub fn build_model(
     file: &ParameterFile,
     options: &ModelOptions,
 ) -> Result<Box<dyn MuscleModel>, BuildError> {
-    let _ = options;
     match kind {
         ModelKind::Mat156 => Ok(Box::new(Mat156::new(Mat156Params::from_file(file)?))),
-        ModelKind::Ehtm => Err(BuildError::NotAvailable(kind)),
-        ModelKind::Vexat => Err(BuildError::NotAvailable(kind)),
+        ModelKind::Ehtm => Ok(Box::new(crate::ehtm::Ehtm::new(
+            crate::ehtm::EhtmParams::from_file(file)?,
+        ))),
+        ModelKind::Vexat => Ok(Box::new(crate::vexat::Vexat::from_file(
+            file,
+            options.initialization,
+        )?)),
     }
 }
