@@ -10,10 +10,10 @@
       <mass value="1.0"/>
       <inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/>
     </inertial>
-    <visual>
+    <collision>
       <origin xyz="-0.09 0 0"/>
       <geometry><box size="0.01 0.04 0.04"/></geometry>
-    </visual>
+    </collision>
   </link>
   <link name="carriage">
     <inertial>
@@ -21,10 +21,10 @@
       <mass value="0.1"/>
       <inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/>
     </inertial>
-    <visual>
+    <collision>
       <origin xyz="0.005 0 0"/>
       <geometry><box size="0.01 0.02 0.02"/></geometry>
-    </visual>
+    </collision>
   </link>
   <joint name="slide" type="prismatic">
     <origin xyz="0 0 0" rpy="0 0 0"/>

@@ -56,6 +56,9 @@ enum Command {
         /// Output directory for the probe CSVs.
         #[arg(long)]
         out: PathBuf,
+        /// Also write a Rerun recording (.rrd) of the run: bodies, muscle lines, force plots.
+        #[arg(long)]
+        record: Option<PathBuf>,
         /// Start-up behaviour of the models: as compiled, or as intended (VEXAT only).
         #[arg(long, value_enum, default_value_t = Init::AsCompiled)]
         init: Init,
@@ -137,11 +140,19 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             );
             Ok(())
         }
-        Command::Scene { file, out, init } => {
+        Command::Scene {
+            file,
+            out,
+            record,
+            init,
+        } => {
             let options = ModelOptions {
                 initialization: initialization(init),
             };
-            let summary = run_scene(&file, &out, &options, |_, _| {})?;
+            let summary = run_scene(&file, &out, &options, record.as_deref(), |_, _| {})?;
+            if let Some(path) = &record {
+                println!("recording written to {}", path.display());
+            }
             println!(
                 "{}: {} rigid steps; wrote {}",
                 file.display(),

@@ -30,6 +30,9 @@ pub enum SceneRunError {
     /// The scene is invalid or failed while stepping.
     #[error(transparent)]
     Scene(#[from] SceneError),
+    /// The Rerun recording failed, or this build has no Rerun support.
+    #[error("{0}")]
+    Record(String),
     /// An output file could not be written.
     #[error("{file}: cannot write: {message}")]
     Output {
@@ -45,16 +48,22 @@ struct Table {
     text: String,
 }
 
-/// Runs the scene at `scene_file` and writes its probes into `out_dir` (created if needed).
+/// Runs the scene at `scene_file` and writes its probes into `out_dir` (created if needed),
+/// and, with `record`, a Rerun recording of every recorded step into that file.
 /// `progress` is called after every rigid step with (steps done, total steps).
 pub fn run_scene(
     scene_file: &Path,
     out_dir: &Path,
     options: &ModelOptions,
+    record: Option<&Path>,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<SceneSummary, SceneRunError> {
     let file = SceneFile::load(scene_file)?;
     let mut scene = Scene::build(file, options)?;
+    let recorder = match record {
+        None => None,
+        Some(path) => Some(Recorder::start(path, &scene)?),
+    };
     let probes = scene.file().probes.clone();
     let mut muscles: Vec<(String, Table)> = Vec::new();
     for name in &probes.muscles {
@@ -110,13 +119,22 @@ pub fn run_scene(
         })
         .collect();
     let total = scene.total_steps();
-    record(&scene, &mut muscles, &mut bodies, &mut joints);
+    record_probes(&scene, &mut muscles, &mut bodies, &mut joints);
+    if let Some(r) = &recorder {
+        r.record(&scene)?;
+    }
     for n in 1..=total {
         scene.step()?;
         if n % probes.every == 0 {
-            record(&scene, &mut muscles, &mut bodies, &mut joints);
+            record_probes(&scene, &mut muscles, &mut bodies, &mut joints);
+            if let Some(r) = &recorder {
+                r.record(&scene)?;
+            }
         }
         progress(n, total);
+    }
+    if let Some(r) = recorder {
+        r.finish()?;
     }
     std::fs::create_dir_all(out_dir).map_err(|e| SceneRunError::Output {
         file: out_dir.to_path_buf(),
@@ -136,7 +154,7 @@ pub fn run_scene(
     })
 }
 
-fn record(
+fn record_probes(
     scene: &Scene,
     muscles: &mut [(String, Table)],
     bodies: &mut [(String, Table)],
@@ -188,4 +206,45 @@ fn push_row<'a>(text: &mut String, values: impl Iterator<Item = &'a f64>) {
         let _ = write!(text, "{v}");
     }
     text.push('\n');
+}
+
+/// The Rerun recording of a scene run, or an error where the build lacks the `rerun` feature.
+struct Recorder {
+    #[cfg(feature = "rerun")]
+    inner: rapier_actuator::record::SceneRecorder,
+}
+
+impl Recorder {
+    #[cfg(feature = "rerun")]
+    fn start(path: &Path, scene: &Scene) -> Result<Self, SceneRunError> {
+        let inner = rapier_actuator::record::SceneRecorder::to_file(path, scene.view())
+            .map_err(|e| SceneRunError::Record(format!("{}: {e}", path.display())))?;
+        Ok(Self { inner })
+    }
+
+    #[cfg(not(feature = "rerun"))]
+    fn start(path: &Path, _scene: &Scene) -> Result<Self, SceneRunError> {
+        Err(SceneRunError::Record(format!(
+            "{}: this musclebench was built without the `rerun` feature",
+            path.display()
+        )))
+    }
+
+    fn record(&self, scene: &Scene) -> Result<(), SceneRunError> {
+        #[cfg(feature = "rerun")]
+        self.inner
+            .record(scene.view())
+            .map_err(|e| SceneRunError::Record(e.to_string()))?;
+        #[cfg(not(feature = "rerun"))]
+        let _ = scene;
+        Ok(())
+    }
+
+    fn finish(self) -> Result<(), SceneRunError> {
+        #[cfg(feature = "rerun")]
+        self.inner
+            .finish()
+            .map_err(|e| SceneRunError::Record(e.to_string()))?;
+        Ok(())
+    }
 }

@@ -198,3 +198,13 @@ fn scene_errors() {
     });
     assert!(err.contains("broken.urdf: not a valid URDF"), "{err}");
 }
+
+#[test]
+fn ehtm_rig_scene_matches_simulate() {
+    rig_matches_simulate("ehtm");
+}
+
+#[test]
+fn vexat_rig_scene_matches_simulate() {
+    rig_matches_simulate("vexat");
+}

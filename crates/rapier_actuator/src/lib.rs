@@ -8,6 +8,10 @@
 //!   with whole numbers of muscle sub-steps per rigid step; see [`set`] for the coupling
 //!   scheme, its order of accuracy and its precision.
 //!
+//! * [`skeleton`] and [`scene`]: URDF skeletons and scene files (muscles on named links,
+//!   kinematic joint drivers, probes), built into a Rapier world and stepped;
+//! * `record` (cargo feature `rerun`, on by default): scenes recorded to Rerun `.rrd` files.
+//!
 //! The muscle state stays `f64` whatever float the rigid solver uses; [`convert`] is the one
 //! place where the two meet.
 //!
@@ -59,6 +63,8 @@ mod control;
 pub mod convert;
 mod error;
 pub mod path;
+#[cfg(feature = "rerun")]
+pub mod record;
 pub mod scene;
 pub mod set;
 pub mod skeleton;

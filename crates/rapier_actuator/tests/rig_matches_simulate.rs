@@ -148,3 +148,13 @@ fn initial_path_length(file: &ParameterFile, kind: ModelKind) -> f64 {
 fn mat156_rig_matches_simulate() {
     rig_against_reference(ModelKind::Mat156, ControlKind::Excitation);
 }
+
+#[test]
+fn ehtm_rig_matches_simulate() {
+    rig_against_reference(ModelKind::Ehtm, ControlKind::Excitation);
+}
+
+#[test]
+fn vexat_rig_matches_simulate() {
+    rig_against_reference(ModelKind::Vexat, ControlKind::Activation);
+}

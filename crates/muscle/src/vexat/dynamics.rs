@@ -66,7 +66,8 @@ impl States {
                 + d.ce_velocity_along_tendon_norm_per_s * dt_s,
             half_proximal_titin_length_norm: self.half_proximal_titin_length_norm
                 + d.half_proximal_titin_velocity_norm_per_s * dt_s,
-            half_crossbridge_attachment_position_norm: self.half_crossbridge_attachment_position_norm
+            half_crossbridge_attachment_position_norm: self
+                .half_crossbridge_attachment_position_norm
                 + d.half_crossbridge_attachment_velocity_norm_per_s * dt_s,
             half_crossbridge_attachment_velocity_nn: self.half_crossbridge_attachment_velocity_nn
                 + (d.half_crossbridge_attachment_acceleration_per_s2 * dt_s) / max_velocity_per_s,

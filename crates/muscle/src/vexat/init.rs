@@ -326,7 +326,8 @@ impl Solver<'_> {
                 activation: 0.0,
                 ce_length_along_tendon_norm: lce_at_n,
                 half_proximal_titin_length_norm: l1_hn,
-                half_crossbridge_attachment_position_norm: best.half_crossbridge_attachment_position_norm,
+                half_crossbridge_attachment_position_norm: best
+                    .half_crossbridge_attachment_position_norm,
                 half_crossbridge_attachment_velocity_nn: best
                     .half_crossbridge_attachment_velocity_nn,
             },

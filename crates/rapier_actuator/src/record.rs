@@ -1,0 +1,279 @@
+//! Recording a scene to Rerun (`.rrd`), behind the `rerun` cargo feature.
+//!
+//! On the `sim_time` timeline (and the `step` sequence): every link as a transform under
+//! `world/bodies/<link>` with its collider shapes as static children, every muscle as a line
+//! strip through its path points under `world/muscles/<name>` coloured from blue (slack) to red
+//! (at or above the force scale), and the muscle scalars as time series under
+//! `plots/<name>/{force_n,length_m,velocity_m_per_s,activation}`.
+
+use std::path::Path;
+
+use rapier3d::math::glamx::glam::{DQuat, DVec3};
+
+use crate::convert::{PoseF64, pose_to_f64};
+use rapier3d::dynamics::RigidBodyHandle;
+use rapier3d::prelude::PhysicsWorld;
+
+use crate::scene::Scene;
+use crate::set::MuscleSet;
+
+/// Why a recording failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    /// The recording stream failed (e.g. the file cannot be created).
+    #[error("recording: {0}")]
+    Stream(#[from] rerun::RecordingStreamError),
+    /// The recording could not be flushed to its file.
+    #[error("recording: {0}")]
+    Flush(#[from] rerun::sink::SinkFlushError),
+}
+
+/// What a recording reads at one instant: the world, the named bodies, the muscles and the
+/// time. [`Scene::view`] gives one for a scene; build one by hand for your own world.
+#[derive(Clone, Copy)]
+pub struct RecordView<'a> {
+    /// The Rapier world.
+    pub world: &'a PhysicsWorld,
+    /// Bodies to draw, with their names (entity paths `world/bodies/<name>`).
+    pub bodies: &'a [(String, RigidBodyHandle)],
+    /// The muscles.
+    pub muscles: &'a MuscleSet,
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Rigid step index.
+    pub step: usize,
+}
+
+impl Scene {
+    /// The scene as a recording sees it.
+    pub fn view(&self) -> RecordView<'_> {
+        RecordView {
+            world: &self.world,
+            bodies: self.skeleton().links(),
+            muscles: self.muscles(),
+            time_s: self.time_s(),
+            step: self.steps_taken(),
+        }
+    }
+}
+
+/// A Rerun recording of a scene, one record per call of [`SceneRecorder::record`].
+pub struct SceneRecorder {
+    stream: rerun::RecordingStream,
+    force_scale_n: f64,
+}
+
+/// The force at which a muscle line is drawn fully red, N, unless changed with
+/// [`SceneRecorder::with_force_scale_n`].
+pub const DEFAULT_FORCE_SCALE_N: f64 = 40.0;
+
+impl SceneRecorder {
+    /// Starts a recording of `scene` into the file `path` and logs its static parts
+    /// (coordinate frame, collider shapes, series styles).
+    pub fn to_file(path: &Path, scene: RecordView<'_>) -> Result<Self, RecordError> {
+        let stream = rerun::RecordingStreamBuilder::new("musclebench").save(path)?;
+        let recorder = Self {
+            stream,
+            force_scale_n: DEFAULT_FORCE_SCALE_N,
+        };
+        recorder.log_static(scene)?;
+        Ok(recorder)
+    }
+
+    /// A recording into an existing stream (e.g. an in-memory one in tests).
+    pub fn with_stream(
+        stream: rerun::RecordingStream,
+        scene: RecordView<'_>,
+    ) -> Result<Self, RecordError> {
+        let recorder = Self {
+            stream,
+            force_scale_n: DEFAULT_FORCE_SCALE_N,
+        };
+        recorder.log_static(scene)?;
+        Ok(recorder)
+    }
+
+    /// Sets the force drawn fully red, N.
+    pub fn with_force_scale_n(mut self, force_scale_n: f64) -> Self {
+        self.force_scale_n = force_scale_n;
+        self
+    }
+
+    fn log_static(&self, scene: RecordView<'_>) -> Result<(), RecordError> {
+        self.stream
+            .log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+        for (link, body) in scene.bodies {
+            let Some(rb) = scene.world.bodies.get(*body) else {
+                continue;
+            };
+            for (i, handle) in rb.colliders().iter().enumerate() {
+                let Some(collider) = scene.world.colliders.get(*handle) else {
+                    continue;
+                };
+                let local = collider
+                    .position_wrt_parent()
+                    .map_or(PoseF64::IDENTITY, pose_to_f64);
+                let path = format!("world/bodies/{link}/collider_{i}");
+                self.log_shape(&path, collider.shape(), &local)?;
+            }
+        }
+        for (_, actuator) in scene.muscles.iter() {
+            let name = actuator.name();
+            for (series, colour) in [
+                ("force_n", [220, 60, 40]),
+                ("length_m", [60, 120, 220]),
+                ("velocity_m_per_s", [120, 120, 120]),
+                ("activation", [40, 160, 80]),
+            ] {
+                self.stream.log_static(
+                    format!("plots/{name}/{series}"),
+                    &rerun::SeriesLines::new()
+                        .with_names([format!("{name} {series}")])
+                        .with_colors([colour]),
+                )?;
+            }
+        }
+        Ok(())
+    }
+
+    fn log_shape(
+        &self,
+        path: &str,
+        shape: &dyn rapier3d::geometry::Shape,
+        local: &PoseF64,
+    ) -> Result<(), RecordError> {
+        let transform = |pose: &PoseF64| {
+            rerun::Transform3D::from_translation_rotation(
+                pose.translation_m.as_vec3().to_array(),
+                rerun::Quaternion::from_xyzw(pose.rotation.as_quat().to_array()),
+            )
+        };
+        if let Some(ball) = shape.as_ball() {
+            self.stream.log_static(path, &transform(local))?;
+            let r = ball.radius;
+            self.stream.log_static(
+                format!("{path}/shape"),
+                &rerun::Ellipsoids3D::from_half_sizes([[r, r, r]]),
+            )?;
+        } else if let Some(cuboid) = shape.as_cuboid() {
+            self.stream.log_static(path, &transform(local))?;
+            self.stream.log_static(
+                format!("{path}/shape"),
+                &rerun::Boxes3D::from_half_sizes([cuboid.half_extents.to_array()]),
+            )?;
+        } else if let Some(capsule) = shape.as_capsule() {
+            // Rerun's capsule runs along +z from its origin: place it at `a`, turned towards `b`.
+            let a = capsule.segment.a.as_dvec3();
+            let b = capsule.segment.b.as_dvec3();
+            let axis = b - a;
+            let turn = if axis.length() > 0.0 {
+                DQuat::from_rotation_arc(DVec3::Z, axis.normalize())
+            } else {
+                DQuat::IDENTITY
+            };
+            let pose = crate::skeleton::compose(
+                local,
+                &PoseF64 {
+                    rotation: turn,
+                    translation_m: a,
+                },
+            );
+            self.stream.log_static(path, &transform(&pose))?;
+            self.stream.log_static(
+                format!("{path}/shape"),
+                &rerun::Capsules3D::from_lengths_and_radii(
+                    [axis.length() as f32],
+                    [capsule.radius],
+                ),
+            )?;
+        } else if let Some(cylinder) = shape.as_cylinder() {
+            // Parry's cylinder is centred on its y axis, Rerun's on z.
+            let pose = crate::skeleton::compose(
+                local,
+                &PoseF64 {
+                    rotation: DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2),
+                    translation_m: DVec3::ZERO,
+                },
+            );
+            self.stream.log_static(path, &transform(&pose))?;
+            self.stream.log_static(
+                format!("{path}/shape"),
+                &rerun::Cylinders3D::from_lengths_and_radii(
+                    [2.0 * cylinder.half_height],
+                    [cylinder.radius],
+                ),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Logs the scene's current state at its current time.
+    pub fn record(&self, scene: RecordView<'_>) -> Result<(), RecordError> {
+        let rec = &self.stream;
+        rec.set_duration_secs("sim_time", scene.time_s);
+        rec.set_time_sequence("step", scene.step as i64);
+        for (link, body) in scene.bodies {
+            let Some(rb) = scene.world.bodies.get(*body) else {
+                continue;
+            };
+            let pose = rb.position();
+            rec.log(
+                format!("world/bodies/{link}"),
+                &rerun::Transform3D::from_translation_rotation(
+                    pose.translation.to_array(),
+                    rerun::Quaternion::from_xyzw(pose.rotation.to_array()),
+                ),
+            )?;
+        }
+        for (_, actuator) in scene.muscles.iter() {
+            let name = actuator.name();
+            let points: Vec<[f32; 3]> = actuator
+                .kinematics()
+                .points_m
+                .iter()
+                .map(|p| p.as_vec3().to_array())
+                .collect();
+            let (force, length, velocity, activation) =
+                match (actuator.last_input(), actuator.last_output()) {
+                    (Some(i), Some(o)) => (
+                        o.force_n.unwrap_or(0.0),
+                        i.path_length_m,
+                        i.path_velocity_m_per_s,
+                        o.activation,
+                    ),
+                    _ => (0.0, f64::NAN, f64::NAN, 0.0),
+                };
+            rec.log(
+                format!("world/muscles/{name}"),
+                &rerun::LineStrips3D::new([points])
+                    .with_colors([force_colour(force, self.force_scale_n)])
+                    .with_radii([0.002]),
+            )?;
+            for (series, value) in [
+                ("force_n", force),
+                ("length_m", length),
+                ("velocity_m_per_s", velocity),
+                ("activation", activation),
+            ] {
+                rec.log(
+                    format!("plots/{name}/{series}"),
+                    &rerun::Scalars::single(value),
+                )?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Flushes the recording to its sink and closes it.
+    pub fn finish(self) -> Result<(), RecordError> {
+        self.stream.flush_blocking()?;
+        Ok(())
+    }
+}
+
+/// Blue at zero force to red at `scale_n` and above.
+fn force_colour(force_n: f64, scale_n: f64) -> rerun::Color {
+    let t = (force_n / scale_n).clamp(0.0, 1.0);
+    let mix = |a: f64, b: f64| (a + (b - a) * t).round() as u8;
+    rerun::Color::from_rgb(mix(40.0, 230.0), mix(80.0, 40.0), mix(220.0, 30.0))
+}
