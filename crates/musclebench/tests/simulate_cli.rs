@@ -314,3 +314,42 @@ fn parameter_errors() {
         run.stderr
     );
 }
+
+#[test]
+fn every_model_writes_unique_columns() {
+    // Regression: a state called `activation` duplicated the activation column.
+    let dir = tempfile::tempdir().unwrap();
+    for (model, length) in [
+        ("mat156", 0.0452658),
+        ("ehtm", 0.0817025),
+        ("vexat", 0.0817025),
+    ] {
+        let input = write(
+            dir.path(),
+            &format!("{model}.csv"),
+            &format!("time_s,path_length_m,activation\n0,{length},1\n0.002,{length},1\n"),
+        );
+        let out = dir.path().join(format!("{model}_out.csv"));
+        let run = simulate(&[
+            "--model",
+            model,
+            "--params",
+            s(&params("hl2002")),
+            "--input",
+            s(&input),
+            "--out",
+            s(&out),
+        ]);
+        assert!(run.success, "{model}: {}", run.stderr);
+        let (header, rows) = read_output(&out);
+        let mut unique = header.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(
+            unique.len(),
+            header.len(),
+            "{model}: duplicate columns in {header:?}"
+        );
+        assert_eq!(rows.len(), 3, "{model}");
+    }
+}

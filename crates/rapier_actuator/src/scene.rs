@@ -34,6 +34,11 @@
 //! start_s = 2.38
 //! end_s = 3.38
 //!
+//! [[initial_joints]]               # optional: start away from the URDF's zero pose
+//! joint = "slide"                  # any prismatic or revolute joint (impulse joint model)
+//! position = 0.0                   # rad or m
+//! velocity = 0.0                   # rad/s or m/s
+//!
 //! [probes]
 //! bodies = ["carriage"]            # link names: pose every recorded step
 //! joints = ["slide"]               # joint names: coordinate every recorded step
@@ -163,6 +168,17 @@ pub struct DriverSpec {
     pub waveform: Waveform,
 }
 
+/// An initial joint coordinate and rate of a scene file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InitialJoint {
+    /// The URDF joint.
+    pub joint: String,
+    /// Its coordinate at t = 0 (rad or m).
+    pub position: f64,
+    /// Its rate at t = 0 (rad/s or m/s).
+    pub velocity: f64,
+}
+
 /// What a scene records.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ProbeSpec {
@@ -201,6 +217,8 @@ pub struct SceneFile {
     pub muscles: Vec<MuscleSpec>,
     /// Kinematic joint drivers.
     pub drivers: Vec<DriverSpec>,
+    /// Initial joint coordinates and rates.
+    pub initial_joints: Vec<InitialJoint>,
     /// What to record.
     pub probes: ProbeSpec,
 }
@@ -263,6 +281,17 @@ impl SceneFile {
                 drivers.push(DriverSpec { joint, waveform });
             }
         }
+        let mut initial_joints = Vec::new();
+        if top.contains("initial_joints") {
+            for mut j in top.tables("initial_joints")? {
+                initial_joints.push(InitialJoint {
+                    joint: j.string("joint")?.to_string(),
+                    position: j.number("position", Bounds::Finite)?,
+                    velocity: j.number("velocity", Bounds::Finite)?,
+                });
+                j.finish()?;
+            }
+        }
         let mut p = top.table("probes")?;
         let probes = ProbeSpec {
             bodies: p.strings("bodies")?.into_iter().map(String::from).collect(),
@@ -288,6 +317,7 @@ impl SceneFile {
             solver_iterations,
             muscles,
             drivers,
+            initial_joints,
             probes,
         })
     }
@@ -457,6 +487,105 @@ fn read_csv_waveform(file: &Path, column: &str) -> Result<LinearCurve, SceneErro
     LinearCurve::new(time, value).map_err(|e| csv_error(e.to_string()))
 }
 
+/// Poses the links for the scene's initial joint coordinates and gives them the velocities of
+/// the initial joint rates, walking the joint tree from its roots (joints not listed stay at
+/// coordinate 0 and rate 0).
+fn place_initial_joints(
+    file: &SceneFile,
+    skeleton: &Skeleton,
+    world: &mut PhysicsWorld,
+) -> Result<(), SceneError> {
+    if file.initial_joints.is_empty() {
+        return Ok(());
+    }
+    let error = |context: String, problem: String| SceneError::Joint {
+        scene: file.path.clone(),
+        context,
+        problem,
+    };
+    if file.joint_model == JointModel::Multibody {
+        return Err(error(
+            "[[initial_joints]]".to_string(),
+            "initial joint coordinates need joint_model = \"impulse\"".to_string(),
+        ));
+    }
+    for initial in &file.initial_joints {
+        match skeleton.joint(&initial.joint) {
+            None => {
+                return Err(error(
+                    "[[initial_joints]]".to_string(),
+                    format!("the URDF has no joint `{}`", initial.joint),
+                ));
+            }
+            Some(j) if j.kind == JointKind::Other => {
+                return Err(error(
+                    format!("initial coordinate of joint `{}`", initial.joint),
+                    "only prismatic and revolute joints have a coordinate".to_string(),
+                ));
+            }
+            Some(_) => {}
+        }
+    }
+    // Pose, origin velocity and angular velocity of every link, roots first.
+    let mut known: Vec<(String, PoseF64, DVec3, DVec3)> = skeleton
+        .links()
+        .iter()
+        .filter(|(name, _)| !skeleton.joints().iter().any(|j| &j.child == name))
+        .map(|(name, body)| {
+            let m = BodyMotion::of_rapier_body(&world.bodies[*body]);
+            (
+                name.clone(),
+                m.pose,
+                m.velocity_at(m.pose.translation_m),
+                m.angular_velocity_rad_per_s,
+            )
+        })
+        .collect();
+    let mut pending: Vec<&SkeletonJoint> = skeleton.joints().iter().collect();
+    while !pending.is_empty() {
+        let before = pending.len();
+        pending.retain(|joint| {
+            let Some(parent) = known.iter().find(|(n, ..)| *n == joint.parent).cloned() else {
+                return true;
+            };
+            let (_, parent_pose, parent_v, parent_w) = parent;
+            let initial = file.initial_joints.iter().find(|i| i.joint == joint.name);
+            let (q, rate) = initial.map_or((0.0, 0.0), |i| (i.position, i.velocity));
+            let pose = compose(&parent_pose, &joint.child_in_parent(q));
+            let axis = parent_pose.rotation * (joint.origin.rotation * joint.axis);
+            let (relative_v, relative_w) = match joint.kind {
+                JointKind::Prismatic => (axis * rate, DVec3::ZERO),
+                JointKind::Revolute => (DVec3::ZERO, axis * rate),
+                JointKind::Other => (DVec3::ZERO, DVec3::ZERO),
+            };
+            let v = parent_v
+                + parent_w.cross(pose.translation_m - parent_pose.translation_m)
+                + relative_v;
+            known.push((joint.child.clone(), pose, v, parent_w + relative_w));
+            false
+        });
+        if pending.len() == before {
+            break; // joints whose parent is not a link: left where the URDF put them
+        }
+    }
+    for (name, pose, v, w) in &known {
+        let Some(handle) = skeleton.link(name) else {
+            continue;
+        };
+        let body = &mut world.bodies[handle];
+        if body.is_fixed() {
+            continue;
+        }
+        body.set_position(pose.to_rapier(), true);
+        body.recompute_mass_properties_from_colliders(&world.colliders);
+        let com = BodyMotion::of_rapier_body(body).reference_point_m;
+        let linvel = *v + w.cross(com - pose.translation_m);
+        body.set_linvel(linvel.as_vec3(), true);
+        body.set_angvel(w.as_vec3(), true);
+    }
+    Ok(())
+}
+
 /// A kinematic joint driver, built.
 #[derive(Debug, Clone)]
 struct Driver {
@@ -522,7 +651,8 @@ impl Scene {
                 link: name.to_string(),
             })
         };
-        // Drivers first, so muscles see the driven poses.
+        place_initial_joints(&file, &skeleton, &mut world)?;
+        // Drivers next, so muscles see the driven poses.
         let mut drivers = Vec::new();
         for d in &file.drivers {
             let context = format!("driver of joint `{}`", d.joint);

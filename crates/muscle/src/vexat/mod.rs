@@ -34,7 +34,7 @@
 //!
 //! | index | name | Fortran | unit | derivative |
 //! |---|---|---|---|---|
-//! | 0 | `activation` | `a` | – (0..1) | `aDot` (§4.9); prescribed when the control is an activation |
+//! | 0 | `activation_state` | `a` | – (0..1) | `aDot` (§4.9); prescribed when the control is an activation |
 //! | 1 | `ce_length_along_tendon_norm` | `lceATN` | lceOpt | `vceATN`, lceOpt/s |
 //! | 2 | `half_proximal_titin_length_norm` | `l1HN` | lceOpt | `v1HN`, lceOpt/s |
 //! | 3 | `half_crossbridge_attachment_position_norm` | `lsHN` | lceOpt | `vsHN`, lceOpt/s |

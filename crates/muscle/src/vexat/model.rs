@@ -18,7 +18,7 @@ const NAME: &str = "vexat";
 /// Names of the five states (`vexat.md` §1.2), in the order of [`MuscleModel::state`]: `a`,
 /// `lceATN` (in lceOpt), `l1HN` (in lceOpt), `lsHN` (in lceOpt), `vsHNN` (in lceOpt·vceMax).
 pub const STATE_NAMES: &[&str] = &[
-    "activation",
+    "activation_state",
     "ce_length_along_tendon_norm",
     "half_proximal_titin_length_norm",
     "half_crossbridge_attachment_position_norm",
