@@ -38,26 +38,34 @@ pub struct ParameterFile {
     root: toml::Table,
 }
 
+/// Reads the file at `path` as text, or a [`ParamError::Io`] naming it.
+pub fn read_text(path: &Path) -> Result<String, ParamError> {
+    std::fs::read_to_string(path).map_err(|source| ParamError::Io {
+        file: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Parses `text` as a TOML table, or a one-line [`ParamError::Syntax`] naming `path`.
+pub fn parse_toml(text: &str, path: &Path) -> Result<toml::Table, ParamError> {
+    text.parse()
+        .map_err(|e: toml::de::Error| ParamError::Syntax {
+            file: path.to_path_buf(),
+            message: one_line(&e.to_string()),
+        })
+}
+
 impl ParameterFile {
     /// Reads and parses `path`, and checks its top-level keys.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ParamError> {
-        let path = path.as_ref().to_path_buf();
-        let text = std::fs::read_to_string(&path).map_err(|source| ParamError::Io {
-            file: path.clone(),
-            source,
-        })?;
-        Self::parse(&text, path)
+        let path = path.as_ref();
+        Self::parse(&read_text(path)?, path)
     }
 
     /// Parses `text` as the contents of the file `path` (used in messages).
     pub fn parse(text: &str, path: impl Into<PathBuf>) -> Result<Self, ParamError> {
         let path = path.into();
-        let root: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| ParamError::Syntax {
-                file: path.clone(),
-                message: one_line(&e.to_string()),
-            })?;
+        let root = parse_toml(text, &path)?;
         let file = Self { path, root };
         let mut top = TableReader::new(&file.path, "", &file.root);
         top.string("description")?;

@@ -228,22 +228,7 @@ impl SceneFile {
     /// [`Scene::build`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
         let path = path.as_ref().to_path_buf();
-        let text = std::fs::read_to_string(&path).map_err(|source| ParamError::Io {
-            file: path.clone(),
-            source,
-        })?;
-        let root: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| ParamError::Syntax {
-                file: path.clone(),
-                message: e
-                    .to_string()
-                    .lines()
-                    .map(str::trim)
-                    .filter(|l| !l.is_empty() && *l != "|")
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            })?;
+        let root = muscle::params::parse_toml(&muscle::params::read_text(&path)?, &path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let mut top = TableReader::new(&path, "", &root);
         let description = top.string("description")?.to_string();

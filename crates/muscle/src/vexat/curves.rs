@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use crate::curves::{BezierCurve, BezierSegment};
 use crate::error::ParamError;
-use crate::params::{Bounds, TableReader};
+use crate::params::{Bounds, TableReader, parse_toml, read_text};
 
 /// The animal whose sarcomere geometry and curves a VEXAT muscle uses (`aniType`, card field
 /// `cm(28)`; `vexat.md` §2.3).
@@ -125,12 +125,8 @@ pub struct VexatCurves {
 impl VexatCurves {
     /// Reads and validates the curve file at `path`.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ParamError> {
-        let path = path.as_ref().to_path_buf();
-        let text = std::fs::read_to_string(&path).map_err(|source| ParamError::Io {
-            file: path.clone(),
-            source,
-        })?;
-        Self::parse(&text, path)
+        let path = path.as_ref();
+        Self::parse(&read_text(path)?, path)
     }
 
     /// Parses `text` as the curve file `path` (used in messages).
@@ -141,12 +137,7 @@ impl VexatCurves {
     /// variants with as many segments. Unknown keys are rejected.
     pub fn parse(text: &str, path: impl Into<PathBuf>) -> Result<Self, ParamError> {
         let file = path.into();
-        let root: toml::Table = text
-            .parse()
-            .map_err(|e: toml::de::Error| ParamError::Syntax {
-                file: file.clone(),
-                message: one_line(&e.to_string()),
-            })?;
+        let root = parse_toml(text, &file)?;
         let mut top = TableReader::new(&file, "", &root);
         top.string("description")?;
         let animal_name = top.string("animal")?;
@@ -304,16 +295,6 @@ fn pair(table: &mut TableReader<'_>, field: &str) -> Result<[f64; 2], ParamError
         &[a, b] => Ok([a, b]),
         _ => Err(table.length_error(field, values.len(), "2".to_string())),
     }
-}
-
-/// Collapses a multi-line TOML error (which quotes the offending line) to one line.
-fn one_line(message: &str) -> String {
-    message
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && *l != "|")
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 #[cfg(test)]
