@@ -64,23 +64,13 @@ pub struct ModelOptions {
     pub initialization: Initialization,
 }
 
-/// Why a model could not be built.
-#[derive(Debug, thiserror::Error)]
-pub enum BuildError {
-    /// The parameter file lacks the model's table or the table is invalid.
-    #[error(transparent)]
-    Param(#[from] ParamError),
-    /// The model is not available in this build.
-    #[error("the {0} model is not implemented yet")]
-    NotAvailable(ModelKind),
-}
-
-/// Builds the model `kind` from its table in `file`.
+/// Builds the model `kind` from its table in `file` (a missing or invalid table is the
+/// [`ParamError`] that names it).
 pub fn build_model(
     kind: ModelKind,
     file: &ParameterFile,
     options: &ModelOptions,
-) -> Result<Box<dyn MuscleModel>, BuildError> {
+) -> Result<Box<dyn MuscleModel>, ParamError> {
     match kind {
         ModelKind::Mat156 => Ok(Box::new(Mat156::new(Mat156Params::from_file(file)?))),
         ModelKind::Ehtm => Ok(Box::new(crate::ehtm::Ehtm::new(

@@ -48,9 +48,9 @@ pub struct SimulateSummary {
 /// Why a simulation failed.
 #[derive(Debug, thiserror::Error)]
 pub enum SimulateError {
-    /// The parameter file or the model's table is invalid, or the model is unavailable.
+    /// The parameter file or the model's table is invalid.
     #[error(transparent)]
-    Model(#[from] muscle::registry::BuildError),
+    Model(#[from] muscle::ParamError),
     /// The input file is invalid.
     #[error(transparent)]
     Input(#[from] InputError),
@@ -82,7 +82,7 @@ pub enum SimulateError {
 /// output appears only when the whole run succeeded: rows go to a temporary file beside it,
 /// renamed at the end.
 pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateError> {
-    let file = ParameterFile::load(&options.params).map_err(muscle::registry::BuildError::from)?;
+    let file = ParameterFile::load(&options.params)?;
     let mut model = build_model(options.model, &file, &options.model_options)?;
     let mut trajectory = read_input(&options.input)?;
     if let Some(points) = options.resample {
