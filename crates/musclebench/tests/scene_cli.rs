@@ -208,3 +208,63 @@ fn ehtm_rig_scene_matches_simulate() {
 fn vexat_rig_scene_matches_simulate() {
     rig_matches_simulate("vexat");
 }
+
+#[test]
+fn body_driver_moves_the_carriage_like_the_joint_driver() {
+    let dir = tempfile::tempdir().unwrap();
+    let by_body = broken_scene(dir.path(), |t| {
+        t.replacen(
+            "joint = \"slide\"\nwaveform",
+            "body = \"carriage\"\nmotion = \"translation\"\naxis = [2.0, 0.0, 0.0]\nwaveform",
+            1,
+        )
+    });
+    assert!(
+        std::fs::read_to_string(&by_body)
+            .unwrap()
+            .contains("motion = \"translation\"")
+    );
+    let by_joint = workspace().join("scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml");
+    let mut forces = Vec::new();
+    for (name, scene) in [("body", &by_body), ("joint", &by_joint)] {
+        let out = dir.path().join(name);
+        let (ok, _, err) = musclebench(&[
+            "scene",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(ok, "{name}: {err}");
+        let (_, rows) = read_csv(&out.join("muscle_soleus.csv"));
+        forces.push(rows);
+    }
+    assert_eq!(forces[0].len(), forces[1].len());
+    for (b, j) in forces[0].iter().zip(&forces[1]) {
+        assert!(
+            (b[1] - j[1]).abs() < 1e-12,
+            "length at {}: {} vs {}",
+            j[0],
+            b[1],
+            j[1]
+        );
+        assert!(
+            (b[4] - j[4]).abs() < 1e-9,
+            "force at {}: {} vs {}",
+            j[0],
+            b[4],
+            j[4]
+        );
+    }
+    // A driver of a link that does not exist.
+    let err = scene_error(|t| {
+        t.replacen(
+            "joint = \"slide\"\nwaveform",
+            "body = \"wheel\"\nmotion = \"rotation\"\naxis = [0.0, 0.0, 1.0]\nwaveform",
+            1,
+        )
+    });
+    assert!(
+        err.contains("driver of body `wheel`: the URDF has no link `wheel`"),
+        "{err}"
+    );
+}

@@ -26,13 +26,15 @@
 //! time_s = [0.0, 0.949, 0.95, 13.38]
 //! value = [0.0, 0.0, 1.0, 1.0]
 //!
-//! [[drivers]]                      # optional: kinematic joint drivers
+//! [[drivers]]                      # optional: kinematic drivers, of a joint ...
 //! joint = "slide"                  # a prismatic or revolute URDF joint whose parent is fixed
 //! waveform = "ramp"
 //! from = 0.0
 //! to = 0.009
 //! start_s = 2.38
 //! end_s = 3.38
+//! # ... or of a link as a whole, from its start pose (instead of `joint`):
+//! # body = "carriage", motion = "translation" (m) or "rotation" (rad), axis = [1.0, 0.0, 0.0]
 //!
 //! [[initial_joints]]               # optional: start away from the URDF's zero pose
 //! joint = "slide"                  # any prismatic or revolute joint (impulse joint model)
@@ -162,10 +164,27 @@ pub struct MuscleSpec {
 /// A kinematic joint driver of a scene file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DriverSpec {
-    /// The URDF joint.
-    pub joint: String,
-    /// Its coordinate against time (rad or m).
+    /// What is driven.
+    pub target: DriverTarget,
+    /// The coordinate against time (rad or m).
     pub waveform: Waveform,
+}
+
+/// What a kinematic driver moves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DriverTarget {
+    /// A prismatic or revolute URDF joint (its child link follows the joint coordinate).
+    Joint(String),
+    /// A link moved as a whole from its start pose: translated along, or rotated about, an
+    /// axis through its frame's origin, given in its frame.
+    Body {
+        /// The link.
+        link: String,
+        /// Translation (the waveform in m) or rotation (in rad).
+        rotation: bool,
+        /// The unit axis in the link's frame.
+        axis: [f64; 3],
+    },
 }
 
 /// An initial joint coordinate and rate of a scene file.
@@ -260,10 +279,39 @@ impl SceneFile {
         let mut drivers = Vec::new();
         if top.contains("drivers") {
             for mut d in top.tables("drivers")? {
-                let joint = d.string("joint")?.to_string();
+                let target = if d.contains("joint") {
+                    DriverTarget::Joint(d.string("joint")?.to_string())
+                } else {
+                    let link = d.string("body")?.to_string();
+                    let rotation = match d.string("motion")? {
+                        "translation" => false,
+                        "rotation" => true,
+                        other => {
+                            return Err(d
+                                .out_of_range(
+                                    "motion",
+                                    f64::NAN,
+                                    format!("\"translation\" or \"rotation\" (found \"{other}\")"),
+                                )
+                                .into());
+                        }
+                    };
+                    let axis = d.vector3("axis", Bounds::Finite)?;
+                    let norm = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
+                    if norm < 1e-12 {
+                        return Err(d
+                            .out_of_range("axis", norm, "axes of non-zero length")
+                            .into());
+                    }
+                    DriverTarget::Body {
+                        link,
+                        rotation,
+                        axis: axis.map(|a| a / norm),
+                    }
+                };
                 let waveform = read_waveform(&mut d, &dir)?;
                 d.finish()?;
-                drivers.push(DriverSpec { joint, waveform });
+                drivers.push(DriverSpec { target, waveform });
             }
         }
         let mut initial_joints = Vec::new();
@@ -640,30 +688,56 @@ impl Scene {
         // Drivers next, so muscles see the driven poses.
         let mut drivers = Vec::new();
         for d in &file.drivers {
-            let context = format!("driver of joint `{}`", d.joint);
-            let joint_error = |problem: String| SceneError::Joint {
-                scene: scene.clone(),
-                context: context.clone(),
-                problem,
+            let (joint, parent_pose, child) = match &d.target {
+                DriverTarget::Joint(name) => {
+                    let context = format!("driver of joint `{name}`");
+                    let joint_error = |problem: String| SceneError::Joint {
+                        scene: scene.clone(),
+                        context: context.clone(),
+                        problem,
+                    };
+                    let joint = skeleton
+                        .joint(name)
+                        .ok_or_else(|| joint_error(format!("the URDF has no joint `{name}`")))?
+                        .clone();
+                    if joint.kind == JointKind::Other {
+                        return Err(joint_error(
+                            "only prismatic and revolute joints can be driven".into(),
+                        ));
+                    }
+                    let parent = link(&joint.parent, context.clone())?;
+                    let child = link(&joint.child, context.clone())?;
+                    if !world.bodies[parent].is_fixed() {
+                        return Err(joint_error(format!(
+                            "its parent link `{}` must be fixed (set fixed_root, or drive the parent's own joint)",
+                            joint.parent
+                        )));
+                    }
+                    (joint, pose_to_f64(world.bodies[parent].position()), child)
+                }
+                DriverTarget::Body {
+                    link: name,
+                    rotation,
+                    axis,
+                } => {
+                    // A virtual joint from the link's start pose, about or along its own axis.
+                    let body = link(name, format!("driver of body `{name}`"))?;
+                    let joint = SkeletonJoint {
+                        name: format!("driver of body `{name}`"),
+                        kind: if *rotation {
+                            JointKind::Revolute
+                        } else {
+                            JointKind::Prismatic
+                        },
+                        parent: name.clone(),
+                        child: name.clone(),
+                        origin: PoseF64::IDENTITY,
+                        axis: DVec3::from_array(*axis),
+                        limits: [0.0, 0.0],
+                    };
+                    (joint, pose_to_f64(world.bodies[body].position()), body)
+                }
             };
-            let joint = skeleton
-                .joint(&d.joint)
-                .ok_or_else(|| joint_error(format!("the URDF has no joint `{}`", d.joint)))?
-                .clone();
-            if joint.kind == JointKind::Other {
-                return Err(joint_error(
-                    "only prismatic and revolute joints can be driven".into(),
-                ));
-            }
-            let parent = link(&joint.parent, context.clone())?;
-            let child = link(&joint.child, context.clone())?;
-            if !world.bodies[parent].is_fixed() {
-                return Err(joint_error(format!(
-                    "its parent link `{}` must be fixed (set fixed_root, or drive the parent's own joint)",
-                    joint.parent
-                )));
-            }
-            let parent_pose = pose_to_f64(world.bodies[parent].position());
             let driver = Driver {
                 joint,
                 parent_pose,
