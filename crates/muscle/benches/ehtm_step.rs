@@ -10,36 +10,12 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use muscle::ehtm::{Ehtm, EhtmParams};
-use muscle::stepping::{ControlKind, Trajectory};
-use muscle::{MuscleInput, MuscleModel};
+mod common;
 
-/// The deck's inputs at every step `t_n = n·dt`, with the backward-difference path velocity.
-fn trial_inputs(lp0: f64, dt: f64) -> Vec<MuscleInput> {
-    let time = vec![0.0, 0.949, 0.95, 2.38, 3.38, 8.38, 8.381, 13.38];
-    let length = [0.0, 0.0, 0.0, 0.0, 0.009, 0.009, 0.009, 0.009].map(|d| lp0 + d);
-    let excitation = vec![0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0];
-    let trajectory = Trajectory::new(time, length.to_vec(), excitation, ControlKind::Excitation)
-        .expect("a valid trajectory")
-        .with_resampled_control(100);
-    let steps = (13.38 / dt).round() as usize;
-    let mut previous = trajectory.path_length_m(0.0);
-    (0..=steps)
-        .map(|n| {
-            let t = n as f64 * dt;
-            let l = trajectory.path_length_m(t);
-            let v = if n == 0 { 0.0 } else { (l - previous) / dt };
-            previous = l;
-            MuscleInput {
-                time_s: t,
-                path_length_m: l,
-                path_velocity_m_per_s: v,
-                control: trajectory.control(t),
-            }
-        })
-        .collect()
-}
+use criterion::{Criterion, criterion_group, criterion_main};
+use muscle::MuscleModel;
+use muscle::ehtm::{Ehtm, EhtmParams};
+use muscle::stepping::ControlKind;
 
 fn ehtm_step(c: &mut Criterion) {
     let file = concat!(
@@ -48,7 +24,9 @@ fn ehtm_step(c: &mut Criterion) {
     );
     let params = EhtmParams::load(file).expect("the HL2002 parameter file loads");
     let dt = params.reference_time_step_s;
-    let inputs = trial_inputs(params.initial_path_length_m, dt);
+    let trial = common::stretch_trial(params.initial_path_length_m, ControlKind::Excitation)
+        .with_resampled_control(100);
+    let inputs = common::step_inputs(&trial, dt);
     let mut muscle = Ehtm::new(params);
     muscle.initialize(&inputs[0]).expect("initialises");
     let mut next = 1;

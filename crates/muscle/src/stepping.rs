@@ -197,6 +197,30 @@ impl ReferenceStepping {
         (span / self.dt_s + 1e-9).floor() as usize
     }
 
+    /// The inputs of every step of a run over `trajectory`, in order: `t_n = t_0 + n·dt`, the
+    /// history interpolated there, and the backward-difference path velocity (0 at `n = 0`).
+    pub fn inputs<'a>(&self, trajectory: &'a Trajectory) -> impl Iterator<Item = MuscleInput> + 'a {
+        let t0 = trajectory.start_time_s();
+        let dt_s = self.dt_s;
+        let mut previous_length = trajectory.path_length_m(t0);
+        (0..=self.last_step(trajectory)).map(move |n| {
+            let time_s = t0 + n as f64 * dt_s;
+            let path_length_m = trajectory.path_length_m(time_s);
+            let path_velocity_m_per_s = if n == 0 {
+                0.0
+            } else {
+                (path_length_m - previous_length) / dt_s
+            };
+            previous_length = path_length_m;
+            MuscleInput {
+                time_s,
+                path_length_m,
+                path_velocity_m_per_s,
+                control: trajectory.control(time_s),
+            }
+        })
+    }
+
     /// Runs `model` over `trajectory`, calling `record` at every `output_every`-th step
     /// (starting with step 0). Stops at the first model error.
     pub fn run(
@@ -205,24 +229,7 @@ impl ReferenceStepping {
         trajectory: &Trajectory,
         mut record: impl FnMut(&StepRecord<'_>),
     ) -> Result<(), ModelError> {
-        let t0 = trajectory.start_time_s();
-        let last = self.last_step(trajectory);
-        let mut previous_length = trajectory.path_length_m(t0);
-        for n in 0..=last {
-            let time_s = t0 + n as f64 * self.dt_s;
-            let path_length_m = trajectory.path_length_m(time_s);
-            let path_velocity_m_per_s = if n == 0 {
-                0.0
-            } else {
-                (path_length_m - previous_length) / self.dt_s
-            };
-            previous_length = path_length_m;
-            let input = MuscleInput {
-                time_s,
-                path_length_m,
-                path_velocity_m_per_s,
-                control: trajectory.control(time_s),
-            };
+        for (n, input) in self.inputs(trajectory).enumerate() {
             let output = if n == 0 {
                 model.initialize(&input)?
             } else {

@@ -90,16 +90,20 @@ struct BodyLoad {
     torque: DVec3,
 }
 
+/// A body and the `f32` force and torque the set last added to it.
+type AppliedLoad = (
+    RigidBodyHandle,
+    rapier3d::math::Vector,
+    rapier3d::math::Vector,
+);
+
 /// The muscles of a scene, stepped in lockstep with the rigid bodies (see the module docs).
 #[derive(Debug, Default)]
 pub struct MuscleSet {
     slots: Vec<Slot>,
     hints: Vec<(RigidBodyHandle, KinematicHint)>,
-    applied: Vec<(
-        RigidBodyHandle,
-        rapier3d::math::Vector,
-        rapier3d::math::Vector,
-    )>,
+    applied: Vec<AppliedLoad>,
+    applied_scratch: Vec<AppliedLoad>,
     loads: Vec<BodyLoad>,
     scratch: PathKinematics,
     time_s: f64,
@@ -219,10 +223,9 @@ impl MuscleSet {
                 }
             }
             let hints = &self.hints;
-            let name = actuator.name.clone();
             actuator
                 .path
-                .evaluate(&name, time_s, &mut actuator.kinematics, |h| {
+                .evaluate(&actuator.name, time_s, &mut actuator.kinematics, |h| {
                     motion_of(h, hints, bodies)
                 })?;
             let input = MuscleInput {
@@ -286,11 +289,9 @@ impl MuscleSet {
     fn apply_loads(&mut self, bodies: &mut RigidBodySet) {
         // New loads, narrowed once to f32.
         let zero = rapier3d::math::Vector::ZERO;
-        let mut next: Vec<(
-            RigidBodyHandle,
-            rapier3d::math::Vector,
-            rapier3d::math::Vector,
-        )> = Vec::with_capacity(self.loads.len().max(self.applied.len()));
+        // Reuse last step's buffer: no allocation once the set has warmed up.
+        let mut next = std::mem::take(&mut self.applied_scratch);
+        next.clear();
         for load in &self.loads {
             next.push((
                 load.body,
@@ -322,7 +323,7 @@ impl MuscleSet {
             }
         }
         next.retain(|(_, f, t)| *f != zero || *t != zero);
-        self.applied = next;
+        self.applied_scratch = std::mem::replace(&mut self.applied, next);
     }
 }
 
@@ -374,10 +375,10 @@ fn advance_muscle(
     bodies: &RigidBodySet,
 ) -> Result<(), ActuatorError> {
     let n = substeps(actuator, dt_s)?;
-    let name = actuator.name.clone();
+    let name = &actuator.name;
     actuator
         .path
-        .evaluate(&name, time_s, &mut actuator.kinematics, motion_now)?;
+        .evaluate(name, time_s, &mut actuator.kinematics, motion_now)?;
     let length = actuator.kinematics.length_m;
     let velocity = actuator.kinematics.velocity_m_per_s;
     let next_known = actuator.path.points().iter().all(|p| {
@@ -387,7 +388,7 @@ fn advance_muscle(
             || bodies.get(p.body).is_some_and(|b| b.is_fixed())
     });
     let next_length = if next_known {
-        actuator.path.evaluate(&name, time_s + dt_s, scratch, |h| {
+        actuator.path.evaluate(name, time_s + dt_s, scratch, |h| {
             hints
                 .iter()
                 .find(|(b, _)| *b == h)
