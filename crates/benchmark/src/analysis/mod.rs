@@ -1,0 +1,3 @@
+//! The paper's analyses as pure functions on sampled signals.
+
+pub mod interpolate;

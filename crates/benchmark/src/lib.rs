@@ -1,0 +1,3 @@
+//! The four cat-soleus benchmarks of Millard, Stutzig, Fehr & Siebert (2024).
+
+pub mod analysis;
