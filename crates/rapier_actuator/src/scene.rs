@@ -879,6 +879,21 @@ impl Scene {
         self.step as f64 * self.file.time_step_s
     }
 
+    /// Initialises the muscles at the start poses and time, so that their outputs at the
+    /// start time can be read before the first step ([`Scene::step`] does it itself when
+    /// needed).
+    pub fn initialize_muscles(&mut self) -> Result<(), SceneError> {
+        let t = self.time_s();
+        self.give_hints(t);
+        self.muscles.set_time_s(t);
+        self.muscles
+            .initialize(&mut self.world.bodies, &self.world.colliders)
+            .map_err(|source| SceneError::Actuator {
+                scene: self.file.path.clone(),
+                source,
+            })
+    }
+
     /// One rigid step: driver poses and hints, muscle sub-steps and forces, the rigid step.
     pub fn step(&mut self) -> Result<(), SceneError> {
         let t = self.time_s();

@@ -1,0 +1,88 @@
+//! The interface every benchmark experiment implements, and what it hands back.
+
+use std::path::{Path, PathBuf};
+
+use crate::data::DataLocation;
+use crate::error::BenchmarkError;
+use crate::profile::ModelProfile;
+use crate::trial::{TrialRecord, TrialSpec};
+
+/// Which trials to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scope {
+    /// Every trial of `protocols.md`.
+    Full,
+    /// A reduced set that still exercises every analysis (the test suite's smoke run).
+    Smoke,
+}
+
+/// A finished trial: what was asked and what came out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialResult {
+    /// The trial.
+    pub spec: TrialSpec,
+    /// Its samples.
+    pub record: TrialRecord,
+}
+
+/// All trials of one experiment for one model, in the order [`Experiment::trials`] gave them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelRuns {
+    /// The model.
+    pub profile: ModelProfile,
+    /// Its trials.
+    pub trials: Vec<TrialResult>,
+}
+
+impl ModelRuns {
+    /// The trial called `id`, if it ran.
+    pub fn trial(&self, id: &str) -> Option<&TrialResult> {
+        self.trials.iter().find(|t| t.spec.id == id)
+    }
+}
+
+/// What an experiment's evaluation hands back.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ExperimentOutcome {
+    /// `summary.json` entries, per model name (`mat156`, `ehtm`, `vexat`): the metrics under
+    /// stable snake_case keys with units in the names; `null` for a value that does not exist
+    /// (a threshold never crossed) or a comparison skipped for want of data.
+    pub summary: serde_json::Map<String, serde_json::Value>,
+    /// The experiment's section of `report.md` (Markdown, starting with a `##` heading).
+    pub report_markdown: String,
+    /// Figures written.
+    pub figures: Vec<PathBuf>,
+    /// Comparisons that were skipped, each with its reason.
+    pub skipped: Vec<String>,
+}
+
+/// Where an experiment finds its inputs and puts its outputs.
+#[derive(Debug, Clone, Copy)]
+pub struct EvaluationContext<'a> {
+    /// The experimental data directory, or why there is none.
+    pub data: &'a DataLocation,
+    /// The output directory of the run (figures go here, under names the experiment picks).
+    pub out_dir: &'a Path,
+    /// Which trials ran.
+    pub scope: Scope,
+}
+
+/// One of the four benchmarks: its trials, and its analyses, figures and report.
+pub trait Experiment: Sync {
+    /// The name as a `summary.json` key and output folder (`force_length`, ...).
+    fn key(&self) -> &'static str;
+
+    /// The name on the command line (`force-length`, ...).
+    fn command_name(&self) -> &'static str;
+
+    /// The trials this experiment runs for `profile`'s model. Ids are unique within the list.
+    fn trials(&self, profile: &ModelProfile, scope: Scope) -> Vec<TrialSpec>;
+
+    /// Analyses the finished trials of every model (the same models, in the run's order),
+    /// compares them with the data where there is any, writes the figures and the report.
+    fn evaluate(
+        &self,
+        runs: &[ModelRuns],
+        context: &EvaluationContext<'_>,
+    ) -> Result<ExperimentOutcome, BenchmarkError>;
+}

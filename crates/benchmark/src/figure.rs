@@ -1,0 +1,276 @@
+//! Multi-panel PNG figures in the style of the paper's figures: a declarative description
+//! ([`Figure`] of [`Panel`]s of [`Series`]) rendered with plotters' pure-Rust bitmap
+//! backend.
+//!
+//! Every model has a fixed colour ([`model_color`]) so that all figures agree. Points that
+//! are not finite are skipped (a NaN breaks a line), empty series and panels render as empty
+//! axes, and ranges left as `None` cover the data with a small margin.
+//!
+//! # Layout
+//! A figure is a grid of `columns` × [`Figure::rows`] cells of `panel_size_px` each, below a
+//! title band of [`TITLE_BAND_PX`] pixels when the title is not empty; [`Figure::size_px`]
+//! gives the resulting image size. Each panel has its title on top, tick labels and axis
+//! descriptions at the left and bottom, a legend of its labelled series in the corner of the
+//! plot with the fewest data points and its annotations in the next emptiest corner.
+//!
+//! # Fonts
+//! Text is drawn with a TrueType font found at run time, see [`font_candidates`] and
+//! [`FONT_ENV_VAR`].
+
+mod font;
+mod geometry;
+mod render;
+
+use std::path::{Path, PathBuf};
+
+pub use font::{FONT_ENV_VAR, FontError, ensure_font, find_font, font_candidates};
+
+/// Height in pixels of the band that holds the figure title (absent when the title is empty).
+pub const TITLE_BAND_PX: u32 = 40;
+
+/// The size of one panel, in pixels, of a [`Figure::new`].
+pub const DEFAULT_PANEL_SIZE_PX: (u32, u32) = (520, 380);
+
+/// An sRGB colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Color {
+    /// Red.
+    pub r: u8,
+    /// Green.
+    pub g: u8,
+    /// Blue.
+    pub b: u8,
+}
+
+impl Color {
+    /// The colour with these components.
+    pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
+        Self { r, g, b }
+    }
+}
+
+/// Colour of the MAT_156 model (Okabe–Ito blue).
+pub const MAT156_COLOR: Color = Color::rgb(0, 114, 178);
+
+/// Colour of the EHTM model (Okabe–Ito vermillion).
+pub const EHTM_COLOR: Color = Color::rgb(213, 94, 0);
+
+/// Colour of the VEXAT model (Okabe–Ito bluish green).
+pub const VEXAT_COLOR: Color = Color::rgb(0, 158, 115);
+
+/// Colour of experimental data (dark grey).
+pub const EXPERIMENT_COLOR: Color = Color::rgb(70, 70, 70);
+
+/// The fixed colour of a model, or of experimental data, by name: `"mat156"`, `"ehtm"`,
+/// `"vexat"`, `"experiment"` (also `"experimental"`, `"data"`). Case, spaces, `_` and `-`
+/// are ignored (`"MAT_156"` works); `None` for any other name.
+pub fn model_color(name: &str) -> Option<Color> {
+    let key: String = name
+        .chars()
+        .filter(char::is_ascii_alphanumeric)
+        .map(|c| c.to_ascii_lowercase())
+        .collect();
+    match key.as_str() {
+        "mat156" => Some(MAT156_COLOR),
+        "ehtm" => Some(EHTM_COLOR),
+        "vexat" => Some(VEXAT_COLOR),
+        "experiment" | "experimental" | "data" => Some(EXPERIMENT_COLOR),
+        _ => None,
+    }
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeriesStyle {
+    /// A solid line through the points.
+    #[default]
+    Line,
+    /// A dashed line through the points.
+    Dashed,
+    /// A filled circle at each point.
+    Markers,
+    /// A solid line with a filled circle at each point.
+    LineWithMarkers,
+}
+
+/// One data series of a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend entry; an empty label gives no legend entry.
+    pub label: String,
+    /// The `(x, y)` points in drawing order; non-finite ones are skipped.
+    pub points: Vec<(f64, f64)>,
+    /// How the points are drawn.
+    pub style: SeriesStyle,
+    /// Colour of the line and markers.
+    pub color: Color,
+}
+
+impl Series {
+    /// A series from its parts.
+    pub fn new(
+        label: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        style: SeriesStyle,
+        color: Color,
+    ) -> Self {
+        Self {
+            label: label.into(),
+            points,
+            style,
+            color,
+        }
+    }
+}
+
+/// One panel (a set of axes) of a figure.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Panel {
+    /// Title above the plot (may be empty).
+    pub title: String,
+    /// Description of the horizontal axis (may be empty).
+    pub x_label: String,
+    /// Description of the vertical axis (may be empty).
+    pub y_label: String,
+    /// Horizontal range; `None` covers the data with a margin.
+    pub x_range: Option<(f64, f64)>,
+    /// Vertical range; `None` covers the data inside the horizontal range and the
+    /// horizontal lines, with a margin.
+    pub y_range: Option<(f64, f64)>,
+    /// Logarithmic horizontal axis (e.g. frequency); points with `x <= 0` are skipped.
+    pub x_log: bool,
+    /// The series, drawn in order (later ones on top).
+    pub series: Vec<Series>,
+    /// Text lines drawn in a corner of the plot, e.g. `"RMSE 0.05 fo"`.
+    pub annotations: Vec<String>,
+    /// Dashed horizontal reference lines `(y, label)` across the plot, e.g. injury
+    /// thresholds; the label (may be empty) is written above the right end.
+    pub horizontal_lines: Vec<(f64, String)>,
+}
+
+impl Panel {
+    /// An empty panel with a title and axis descriptions, automatic linear ranges.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Self::default()
+        }
+    }
+}
+
+/// A titled grid of panels, filled row by row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Title in a band above the panels; an empty title gives no band.
+    pub title: String,
+    /// Number of panels per row (at least 1).
+    pub columns: usize,
+    /// The panels, row by row.
+    pub panels: Vec<Panel>,
+    /// Width and height of each panel in pixels.
+    pub panel_size_px: (u32, u32),
+}
+
+impl Figure {
+    /// A figure with panels of [`DEFAULT_PANEL_SIZE_PX`].
+    pub fn new(title: impl Into<String>, columns: usize, panels: Vec<Panel>) -> Self {
+        Self {
+            title: title.into(),
+            columns,
+            panels,
+            panel_size_px: DEFAULT_PANEL_SIZE_PX,
+        }
+    }
+
+    /// Number of rows of the grid: `ceil(panels / columns)`, at least 1.
+    pub fn rows(&self) -> usize {
+        self.panels.len().div_ceil(self.columns.max(1)).max(1)
+    }
+
+    /// Height of the title band: [`TITLE_BAND_PX`], or 0 for an empty title.
+    pub fn title_band_px(&self) -> u32 {
+        if self.title.is_empty() {
+            0
+        } else {
+            TITLE_BAND_PX
+        }
+    }
+
+    /// Size of the image in pixels: `columns * panel width` by
+    /// `title band + rows * panel height`.
+    pub fn size_px(&self) -> (u32, u32) {
+        let (width, height) = self.panel_size_px;
+        let columns = u32::try_from(self.columns).unwrap_or(u32::MAX);
+        let rows = u32::try_from(self.rows()).unwrap_or(u32::MAX);
+        (
+            columns.saturating_mul(width),
+            rows.saturating_mul(height)
+                .saturating_add(self.title_band_px()),
+        )
+    }
+
+    /// Renders the figure and writes it as a PNG file (the path should end in `.png`).
+    /// Nothing is written when an error occurs before the file is saved.
+    ///
+    /// # Errors
+    /// [`FigureError::InvalidLayout`] for zero columns or an empty panel size,
+    /// [`FigureError::InvalidRange`] for an unusable explicit range, [`FigureError::Font`]
+    /// when no font can be registered, [`FigureError::Backend`] when plotting fails and
+    /// [`FigureError::Write`] when the file cannot be written.
+    pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), FigureError> {
+        if self.columns == 0 || self.panel_size_px.0 == 0 || self.panel_size_px.1 == 0 {
+            return Err(FigureError::InvalidLayout {
+                columns: self.columns,
+                panel_size_px: self.panel_size_px,
+            });
+        }
+        ensure_font()?;
+        render::save_png(self, path.as_ref())
+    }
+}
+
+/// Why a figure could not be produced.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// No font could be found or registered.
+    #[error(transparent)]
+    Font(#[from] FontError),
+    /// The PNG file could not be written.
+    #[error("cannot write figure {}: {message}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        message: String,
+    },
+    /// plotters failed while drawing.
+    #[error("plotting backend error: {0}")]
+    Backend(String),
+    /// An explicit axis range is not finite, empty or reversed, or not positive on a
+    /// logarithmic axis.
+    #[error("panel {panel:?}: invalid {axis} range {lo}..{hi}")]
+    InvalidRange {
+        /// Title of the panel.
+        panel: String,
+        /// `"x"` or `"y"`.
+        axis: &'static str,
+        /// Lower end given.
+        lo: f64,
+        /// Upper end given.
+        hi: f64,
+    },
+    /// The figure has no columns or its panels have no area.
+    #[error("invalid figure layout: {columns} columns of {}x{} px panels", panel_size_px.0, panel_size_px.1)]
+    InvalidLayout {
+        /// Columns given.
+        columns: usize,
+        /// Panel size given.
+        panel_size_px: (u32, u32),
+    },
+}

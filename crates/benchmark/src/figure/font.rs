@@ -1,0 +1,142 @@
+//! Discovery and one-time registration of the TrueType font the figures are drawn with.
+//!
+//! plotters' `ab_glyph` text backend has no access to the system's font configuration: a
+//! font file must be read and registered at run time. The file comes from the environment
+//! variable [`FONT_ENV_VAR`] when it is set, otherwise from a list of common locations of
+//! DejaVu Sans and Liberation Sans on Debian/Ubuntu, Fedora, Arch and macOS.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use plotters::style::{FontStyle, register_font};
+
+/// The environment variable that names the `.ttf` file to draw figure text with. When it is
+/// set (and not empty) it is the only candidate: a wrong path is reported, not skipped.
+pub const FONT_ENV_VAR: &str = "MUSCLEBENCH_FONT";
+
+/// The font family name the figure text is drawn with; the discovered font is registered
+/// under it.
+pub(super) const FONT_FAMILY: &str = "sans-serif";
+
+/// Common locations of a sans-serif TrueType font, most likely first.
+const DEFAULT_FONT_PATHS: &[&str] = &[
+    // Debian, Ubuntu (fonts-dejavu-core, fonts-liberation)
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/truetype/liberation2/LiberationSans-Regular.ttf",
+    // Fedora (dejavu-sans-fonts, liberation-sans-fonts), older Fedora and openSUSE
+    "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
+    "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/liberation-sans-fonts/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/DejaVuSans.ttf",
+    // Arch (ttf-dejavu, ttf-liberation)
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/liberation/LiberationSans-Regular.ttf",
+    // macOS (fonts installed for all users, Homebrew, the system's Arial)
+    "/Library/Fonts/DejaVuSans.ttf",
+    "/opt/homebrew/share/fonts/DejaVuSans.ttf",
+    "/System/Library/Fonts/Supplemental/Arial.ttf",
+];
+
+/// Why no font could be registered for the figures.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FontError {
+    /// None of the candidate paths is an existing file.
+    #[error(
+        "no font file found for the figures; tried: {}. Install a font \
+         (Debian/Ubuntu: `apt-get install fonts-dejavu-core`; Fedora: `dnf install \
+         dejavu-sans-fonts`) or set {FONT_ENV_VAR} to the path of a .ttf file",
+        display_paths(tried)
+    )]
+    NotFound {
+        /// The paths that were looked at, in order.
+        tried: Vec<PathBuf>,
+    },
+    /// The font file exists but cannot be read.
+    #[error("cannot read font file {}: {message}", path.display())]
+    Unreadable {
+        /// The font file.
+        path: PathBuf,
+        /// The I/O error.
+        message: String,
+    },
+    /// The file was read but is not a TrueType/OpenType font.
+    #[error(
+        "{} is not a usable TrueType/OpenType font; set {FONT_ENV_VAR} to a .ttf file",
+        path.display()
+    )]
+    Invalid {
+        /// The font file.
+        path: PathBuf,
+    },
+}
+
+/// The paths joined for an error message.
+fn display_paths(paths: &[PathBuf]) -> String {
+    let shown: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    shown.join(", ")
+}
+
+/// The font files to try, in order: the path in [`FONT_ENV_VAR`] alone when that variable
+/// is set and not empty, otherwise the common system locations (and `~/Library/Fonts` on
+/// macOS).
+pub fn font_candidates() -> Vec<PathBuf> {
+    if let Some(path) = std::env::var_os(FONT_ENV_VAR).filter(|p| !p.is_empty()) {
+        return vec![PathBuf::from(path)];
+    }
+    let mut candidates: Vec<PathBuf> = DEFAULT_FONT_PATHS.iter().map(PathBuf::from).collect();
+    if cfg!(target_os = "macos")
+        && let Some(home) = std::env::var_os("HOME")
+    {
+        candidates.push(Path::new(&home).join("Library/Fonts/DejaVuSans.ttf"));
+    }
+    candidates
+}
+
+/// The first of `candidates` that is an existing file.
+///
+/// # Errors
+/// [`FontError::NotFound`], listing every candidate, when none exists.
+pub fn find_font(candidates: &[PathBuf]) -> Result<PathBuf, FontError> {
+    candidates
+        .iter()
+        .find(|path| path.is_file())
+        .cloned()
+        .ok_or_else(|| FontError::NotFound {
+            tried: candidates.to_vec(),
+        })
+}
+
+/// Finds the font (see [`font_candidates`]) and registers it with plotters, once per
+/// process; returns the path of the registered font.
+///
+/// The outcome of the first call, success or error, is kept for the life of the process, so
+/// the font file is read and leaked (plotters needs `'static` font data) at most once.
+///
+/// # Errors
+/// The [`FontError`] of the first call.
+pub fn ensure_font() -> Result<&'static Path, FontError> {
+    static REGISTERED: OnceLock<Result<PathBuf, FontError>> = OnceLock::new();
+    REGISTERED
+        .get_or_init(|| {
+            let path = find_font(&font_candidates())?;
+            register(&path)?;
+            Ok(path)
+        })
+        .as_ref()
+        .map(PathBuf::as_path)
+        .map_err(Clone::clone)
+}
+
+/// Reads the font at `path` and registers it as [`FONT_FAMILY`].
+fn register(path: &Path) -> Result<(), FontError> {
+    let bytes = std::fs::read(path).map_err(|e| FontError::Unreadable {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+    register_font(FONT_FAMILY, FontStyle::Normal, bytes).map_err(|_| FontError::Invalid {
+        path: path.to_path_buf(),
+    })
+}

@@ -1,0 +1,214 @@
+//! Running a benchmark: every trial of the chosen experiments and models in parallel, then the
+//! evaluations, then `summary.json`, `report.md` and the time-series CSVs.
+//!
+//! Results do not depend on the thread count: each trial is independent and deterministic, and
+//! results are stored by trial index, not in completion order.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use muscle::ModelKind;
+
+use crate::data::DataLocation;
+use crate::error::BenchmarkError;
+use crate::experiment::{EvaluationContext, Experiment, ModelRuns, Scope, TrialResult};
+use crate::profile::ModelProfile;
+use crate::trial::{ProjectPaths, TrialRecord, TrialSpec, run_trial};
+
+/// Options of a benchmark run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The models, in report order.
+    pub models: Vec<ModelKind>,
+    /// Every trial or the smoke set.
+    pub scope: Scope,
+    /// Worker threads (at least 1).
+    pub threads: usize,
+    /// The output directory.
+    pub out_dir: PathBuf,
+    /// The data directory, or why there is none.
+    pub data: DataLocation,
+    /// Where the parameter files and the rig are.
+    pub paths: ProjectPaths,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    /// Trials run.
+    pub trials: usize,
+    /// Files written (summary, report, figures, CSVs).
+    pub files: Vec<PathBuf>,
+    /// Comparisons skipped, with reasons.
+    pub skipped: Vec<String>,
+}
+
+/// Runs `experiments` for every model of `options`; `progress(done, total)` is called after
+/// each trial (from worker threads).
+pub fn run_benchmark(
+    experiments: &[&dyn Experiment],
+    options: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<RunSummary, BenchmarkError> {
+    let profiles: Vec<ModelProfile> = options.models.iter().map(|k| ModelProfile::of(*k)).collect();
+    // Every trial of every experiment and model, flattened: (experiment, model, spec).
+    let mut plan: Vec<(usize, usize, TrialSpec)> = Vec::new();
+    for (e, experiment) in experiments.iter().enumerate() {
+        for (m, profile) in profiles.iter().enumerate() {
+            for spec in experiment.trials(profile, options.scope) {
+                plan.push((e, m, spec));
+            }
+        }
+    }
+    let records = run_in_parallel(&plan, options, progress)?;
+    let trials = plan.len();
+
+    let mut files = Vec::new();
+    let mut skipped = Vec::new();
+    let mut summary = serde_json::Map::new();
+    let mut report = report_header(options);
+    let mut records = records.into_iter();
+    let mut plan = plan.into_iter().peekable();
+    for (e, experiment) in experiments.iter().enumerate() {
+        let mut runs: Vec<ModelRuns> = profiles
+            .iter()
+            .map(|p| ModelRuns {
+                profile: p.clone(),
+                trials: Vec::new(),
+            })
+            .collect();
+        while plan.peek().is_some_and(|(pe, _, _)| *pe == e) {
+            let (_, m, spec) = plan.next().expect("peeked");
+            let record = records.next().expect("one record per planned trial");
+            runs[m].trials.push(TrialResult { spec, record });
+        }
+        for run in &runs {
+            for trial in &run.trials {
+                let file = options
+                    .out_dir
+                    .join(experiment.key())
+                    .join(run.profile.kind.name())
+                    .join(format!("{}.csv", trial.spec.id));
+                write_file(&file, &trial.record.to_csv())?;
+                files.push(file);
+            }
+        }
+        let context = EvaluationContext {
+            data: &options.data,
+            out_dir: &options.out_dir,
+            scope: options.scope,
+        };
+        let outcome = experiment.evaluate(&runs, &context)?;
+        summary.insert(
+            experiment.key().to_string(),
+            serde_json::Value::Object(outcome.summary),
+        );
+        report.push_str(&outcome.report_markdown);
+        report.push('\n');
+        files.extend(outcome.figures);
+        skipped.extend(outcome.skipped);
+    }
+    if !skipped.is_empty() {
+        report.push_str("## Skipped comparisons\n\n");
+        for s in &skipped {
+            report.push_str(&format!("- {s}\n"));
+        }
+    }
+    let summary_file = options.out_dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(|e| {
+        BenchmarkError::Output {
+            file: summary_file.clone(),
+            message: e.to_string(),
+        }
+    })?;
+    write_file(&summary_file, &text)?;
+    let report_file = options.out_dir.join("report.md");
+    write_file(&report_file, &report)?;
+    files.push(summary_file);
+    files.push(report_file);
+    Ok(RunSummary {
+        trials,
+        files,
+        skipped,
+    })
+}
+
+fn report_header(options: &RunOptions) -> String {
+    let models: Vec<&str> = options.models.iter().map(|m| m.name()).collect();
+    let data = match &options.data {
+        DataLocation::Found { dir, how } => format!("`{}` (found by {how})", dir.display()),
+        DataLocation::Missing(why) => format!("**not found**: {why}; comparisons with data are skipped"),
+    };
+    let scope = match options.scope {
+        Scope::Full => "every trial of `protocols.md`",
+        Scope::Smoke => "the reduced smoke set (not the full benchmark)",
+    };
+    format!(
+        "# Muscle-model benchmark report\n\n\
+         Reproduction of Millard, Stutzig, Fehr & Siebert (2024), \"A benchmark of muscle models \
+         to length changes great and small\": trials run on the one-muscle Rapier rig, analyses of \
+         `protocols.md`, the paper's reported values from `paper_results.md`.\n\n\
+         - Models: {}\n- Trials: {scope}\n- Experimental data: {data}\n\n",
+        models.join(", ")
+    )
+}
+
+fn run_in_parallel(
+    plan: &[(usize, usize, TrialSpec)],
+    options: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Vec<TrialRecord>, BenchmarkError> {
+    let total = plan.len();
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<Result<TrialRecord, BenchmarkError>>>> =
+        Mutex::new((0..total).map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..options.threads.max(1).min(total.max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= total {
+                        break;
+                    }
+                    let result = run_trial(&plan[i].2, &options.paths);
+                    let failed = result.is_err();
+                    slots.lock().expect("no worker panics while holding the lock")[i] = Some(result);
+                    progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                    if failed {
+                        // Stop handing out work; the first error is reported below.
+                        next.store(total, Ordering::Relaxed);
+                    }
+                }
+            });
+        }
+    });
+    let slots = slots.into_inner().expect("workers finished");
+    let mut records = Vec::with_capacity(total);
+    for (i, slot) in slots.into_iter().enumerate() {
+        match slot {
+            Some(Ok(record)) => records.push(record),
+            Some(Err(e)) => return Err(e),
+            None => {
+                return Err(BenchmarkError::Trial {
+                    trial: plan[i].2.id.clone(),
+                    message: "not run: an earlier trial failed".to_string(),
+                });
+            }
+        }
+    }
+    Ok(records)
+}
+
+/// Writes `text` to `file`, creating its directory.
+pub fn write_file(file: &Path, text: &str) -> Result<(), BenchmarkError> {
+    let error = |e: std::io::Error| BenchmarkError::Output {
+        file: file.to_path_buf(),
+        message: e.to_string(),
+    };
+    if let Some(dir) = file.parent() {
+        std::fs::create_dir_all(dir).map_err(error)?;
+    }
+    std::fs::write(file, text).map_err(error)
+}
