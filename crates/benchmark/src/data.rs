@@ -36,7 +36,11 @@ impl DataLocation {
     }
 
     /// [`DataLocation::locate`] with the environment variable's value given.
-    pub fn locate_with(explicit: Option<&Path>, from_env: Option<&Path>, workspace_root: &Path) -> Self {
+    pub fn locate_with(
+        explicit: Option<&Path>,
+        from_env: Option<&Path>,
+        workspace_root: &Path,
+    ) -> Self {
         let check = |dir: &Path, how: &str| {
             if dir.is_dir() {
                 Self::Found {
@@ -44,7 +48,10 @@ impl DataLocation {
                     how: how.to_string(),
                 }
             } else {
-                Self::Missing(format!("{how} names {}, which is not a directory", dir.display()))
+                Self::Missing(format!(
+                    "{how} names {}, which is not a directory",
+                    dir.display()
+                ))
             }
         };
         if let Some(dir) = explicit {
@@ -126,7 +133,11 @@ impl CsvTable {
     /// The text cells of column `name`.
     pub fn text(&self, name: &str) -> Result<Vec<&str>, BenchmarkError> {
         let i = self.column_index(name)?;
-        Ok(self.rows.iter().map(|r| r.get(i).map_or("", String::as_str)).collect())
+        Ok(self
+            .rows
+            .iter()
+            .map(|r| r.get(i).map_or("", String::as_str))
+            .collect())
     }
 
     /// The numbers of column `name`; an empty cell is NaN (the data files pad columns of
@@ -151,7 +162,13 @@ impl CsvTable {
 
     /// The `(x, y)` pairs of columns `x` and `y` on the rows where column `key` equals
     /// `value`, skipping rows where either number is missing.
-    pub fn pairs_where(&self, key: &str, value: &str, x: &str, y: &str) -> Result<Vec<(f64, f64)>, BenchmarkError> {
+    pub fn pairs_where(
+        &self,
+        key: &str,
+        value: &str,
+        x: &str,
+        y: &str,
+    ) -> Result<Vec<(f64, f64)>, BenchmarkError> {
         let keys = self.text(key)?;
         let (xs, ys) = (self.numbers(x)?, self.numbers(y)?);
         Ok(keys
@@ -175,7 +192,9 @@ mod tests {
             Path::new("/also/none"),
         );
         match location {
-            DataLocation::Missing(why) => assert!(why.contains("--data") && why.contains("/no/such/dir")),
+            DataLocation::Missing(why) => {
+                assert!(why.contains("--data") && why.contains("/no/such/dir"))
+            }
             other => panic!("expected missing, got {other:?}"),
         }
     }
@@ -186,6 +205,8 @@ mod tests {
         let found = DataLocation::locate_with(None, Some(&dir), Path::new("/also/none"));
         assert_eq!(found.dir(), Some(dir.as_path()));
         let missing = DataLocation::locate_with(None, None, Path::new("/also/none"));
-        assert!(matches!(missing, DataLocation::Missing(ref w) if w.contains("/also/none/../shared/data")));
+        assert!(
+            matches!(missing, DataLocation::Missing(ref w) if w.contains("/also/none/../shared/data"))
+        );
     }
 }

@@ -12,6 +12,12 @@
 //! gives the resulting image size. Each panel has its title on top, tick labels and axis
 //! descriptions at the left and bottom, a legend of its labelled series in the corner of the
 //! plot with the fewest data points and its annotations in the next emptiest corner.
+//! Horizontal reference lines are dashed, their labels above the end of the line with less
+//! data. A logarithmic x axis is labelled at decades (or 1-2-5 / 1…9 multiples when it
+//! spans too few) with minor grid lines.
+//!
+//! The image is drawn at twice its size and averaged down, which antialiases lines, markers
+//! and text; it is written only once completely drawn.
 //!
 //! # Fonts
 //! Text is drawn with a TrueType font found at run time, see [`font_candidates`] and
@@ -19,7 +25,9 @@
 
 mod font;
 mod geometry;
+mod raster;
 mod render;
+mod text;
 
 use std::path::{Path, PathBuf};
 
@@ -144,7 +152,8 @@ pub struct Panel {
     /// Text lines drawn in a corner of the plot, e.g. `"RMSE 0.05 fo"`.
     pub annotations: Vec<String>,
     /// Dashed horizontal reference lines `(y, label)` across the plot, e.g. injury
-    /// thresholds; the label (may be empty) is written above the right end.
+    /// thresholds; the label (may be empty) is written above the end of the line with less
+    /// data, away from the legend and annotations.
     pub horizontal_lines: Vec<(f64, String)>,
 }
 
@@ -215,14 +224,15 @@ impl Figure {
         )
     }
 
-    /// Renders the figure and writes it as a PNG file (the path should end in `.png`).
-    /// Nothing is written when an error occurs before the file is saved.
+    /// Renders the figure and writes it as a PNG file (the name must end in `.png`). The
+    /// file is written only once the whole figure has been drawn.
     ///
     /// # Errors
     /// [`FigureError::InvalidLayout`] for zero columns or an empty panel size,
     /// [`FigureError::InvalidRange`] for an unusable explicit range, [`FigureError::Font`]
     /// when no font can be registered, [`FigureError::Backend`] when plotting fails and
-    /// [`FigureError::Write`] when the file cannot be written.
+    /// [`FigureError::Write`] when the file cannot be written (or its name does not end in
+    /// `.png`).
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), FigureError> {
         if self.columns == 0 || self.panel_size_px.0 == 0 || self.panel_size_px.1 == 0 {
             return Err(FigureError::InvalidLayout {
@@ -230,8 +240,7 @@ impl Figure {
                 panel_size_px: self.panel_size_px,
             });
         }
-        ensure_font()?;
-        render::save_png(self, path.as_ref())
+        render::save_png(self, path.as_ref(), font::figure_font()?)
     }
 }
 
@@ -266,7 +275,11 @@ pub enum FigureError {
         hi: f64,
     },
     /// The figure has no columns or its panels have no area.
-    #[error("invalid figure layout: {columns} columns of {}x{} px panels", panel_size_px.0, panel_size_px.1)]
+    #[error(
+        "invalid figure layout: {columns} columns of {}x{} px panels",
+        panel_size_px.0,
+        panel_size_px.1
+    )]
     InvalidLayout {
         /// Columns given.
         columns: usize,

@@ -5,6 +5,7 @@ pub mod data;
 pub mod error;
 pub mod experiment;
 pub mod experiments;
+pub mod figure;
 pub mod profile;
 pub mod runner;
 pub mod trial;

@@ -262,10 +262,7 @@ impl ModelProfile {
                 .filter(|v| v.is_finite())
         };
         match self.ce_readout {
-            CeReadout::Path => Some((
-                input.path_length_m / lo,
-                input.path_velocity_m_per_s / vmax,
-            )),
+            CeReadout::Path => Some((input.path_length_m / lo, input.path_velocity_m_per_s / vmax)),
             CeReadout::DiagnosticsMetres { length, velocity } => {
                 Some((diagnostic(length)? / lo, diagnostic(velocity)? / vmax))
             }

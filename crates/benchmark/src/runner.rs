@@ -14,7 +14,7 @@ use crate::data::DataLocation;
 use crate::error::BenchmarkError;
 use crate::experiment::{EvaluationContext, Experiment, ModelRuns, Scope, TrialResult};
 use crate::profile::ModelProfile;
-use crate::trial::{ProjectPaths, TrialRecord, TrialSpec, run_trial};
+use crate::trial::{ObserverFactory, ProjectPaths, TrialRecord, TrialSpec, run_trial_observed};
 
 /// Options of a benchmark run.
 #[derive(Debug, Clone)]
@@ -51,7 +51,21 @@ pub fn run_benchmark(
     options: &RunOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<RunSummary, BenchmarkError> {
-    let profiles: Vec<ModelProfile> = options.models.iter().map(|k| ModelProfile::of(*k)).collect();
+    run_benchmark_observed(experiments, options, progress, None)
+}
+
+/// [`run_benchmark`] with an observer of every trial (e.g. a Rerun recorder per trial).
+pub fn run_benchmark_observed(
+    experiments: &[&dyn Experiment],
+    options: &RunOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    observer: Option<&ObserverFactory>,
+) -> Result<RunSummary, BenchmarkError> {
+    let profiles: Vec<ModelProfile> = options
+        .models
+        .iter()
+        .map(|k| ModelProfile::of(*k))
+        .collect();
     // Every trial of every experiment and model, flattened: (experiment, model, spec).
     let mut plan: Vec<(usize, usize, TrialSpec)> = Vec::new();
     for (e, experiment) in experiments.iter().enumerate() {
@@ -61,7 +75,8 @@ pub fn run_benchmark(
             }
         }
     }
-    let records = run_in_parallel(&plan, options, progress)?;
+    let keys: Vec<&str> = experiments.iter().map(|e| e.key()).collect();
+    let records = run_in_parallel(&plan, &keys, options, progress, observer)?;
     let trials = plan.len();
 
     let mut files = Vec::new();
@@ -138,7 +153,9 @@ fn report_header(options: &RunOptions) -> String {
     let models: Vec<&str> = options.models.iter().map(|m| m.name()).collect();
     let data = match &options.data {
         DataLocation::Found { dir, how } => format!("`{}` (found by {how})", dir.display()),
-        DataLocation::Missing(why) => format!("**not found**: {why}; comparisons with data are skipped"),
+        DataLocation::Missing(why) => {
+            format!("**not found**: {why}; comparisons with data are skipped")
+        }
     };
     let scope = match options.scope {
         Scope::Full => "every trial of `protocols.md`",
@@ -156,8 +173,10 @@ fn report_header(options: &RunOptions) -> String {
 
 fn run_in_parallel(
     plan: &[(usize, usize, TrialSpec)],
+    keys: &[&str],
     options: &RunOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
+    observer: Option<&ObserverFactory>,
 ) -> Result<Vec<TrialRecord>, BenchmarkError> {
     let total = plan.len();
     let next = AtomicUsize::new(0);
@@ -172,9 +191,16 @@ fn run_in_parallel(
                     if i >= total {
                         break;
                     }
-                    let result = run_trial(&plan[i].2, &options.paths);
+                    let (experiment, _, spec) = &plan[i];
+                    let result = run_trial_observed(spec, &options.paths, |scene| {
+                        observer
+                            .map(|make| make(keys[*experiment], spec, scene))
+                            .transpose()
+                    });
                     let failed = result.is_err();
-                    slots.lock().expect("no worker panics while holding the lock")[i] = Some(result);
+                    slots
+                        .lock()
+                        .expect("no worker panics while holding the lock")[i] = Some(result);
                     progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                     if failed {
                         // Stop handing out work; the first error is reported below.

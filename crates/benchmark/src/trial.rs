@@ -142,7 +142,13 @@ impl TrialRecord {
             ];
             let cells: Vec<String> = row
                 .iter()
-                .map(|v| if v.is_finite() { format!("{v}") } else { String::new() })
+                .map(|v| {
+                    if v.is_finite() {
+                        format!("{v}")
+                    } else {
+                        String::new()
+                    }
+                })
                 .collect();
             text.push_str(&cells.join(","));
             text.push('\n');
@@ -186,9 +192,11 @@ impl ProjectPaths {
     }
 }
 
-/// The workspace root this crate was built in (two levels above its manifest).
+/// The workspace root this crate was built in (two levels above its manifest), made absolute
+/// and free of `..` where the file system allows.
 pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    root.canonicalize().unwrap_or(root)
 }
 
 /// The name of the rig's driven joint and of the muscle in it.
@@ -253,8 +261,30 @@ pub fn trial_scene(spec: &TrialSpec, paths: &ProjectPaths) -> Result<SceneFile, 
     })
 }
 
+/// Something that watches a trial's scene at every output sample (a Rerun recorder, say).
+pub trait SampleObserver {
+    /// Called at t = 0 and after every output interval.
+    fn sample(&mut self, scene: &Scene) -> Result<(), BenchmarkError>;
+    /// Called once after the last sample.
+    fn finish(self: Box<Self>) -> Result<(), BenchmarkError>;
+}
+
+/// Makes the observer of a trial from its experiment key, its spec and its built scene.
+pub type ObserverFactory =
+    dyn Fn(&str, &TrialSpec, &Scene) -> Result<Box<dyn SampleObserver>, BenchmarkError> + Sync;
+
 /// Runs a trial on the rig and samples it every output interval from t = 0.
 pub fn run_trial(spec: &TrialSpec, paths: &ProjectPaths) -> Result<TrialRecord, BenchmarkError> {
+    run_trial_observed(spec, paths, |_| Ok(None))
+}
+
+/// [`run_trial`] with an observer, made by `observer` once the scene is built, called at every
+/// sample.
+pub fn run_trial_observed(
+    spec: &TrialSpec,
+    paths: &ProjectPaths,
+    observer: impl FnOnce(&Scene) -> Result<Option<Box<dyn SampleObserver>>, BenchmarkError>,
+) -> Result<TrialRecord, BenchmarkError> {
     let file = trial_scene(spec, paths)?;
     let h = file.time_step_s;
     let per_sample = (spec.output_interval_s / h).round() as usize;
@@ -269,14 +299,22 @@ pub fn run_trial(spec: &TrialSpec, paths: &ProjectPaths) -> Result<TrialRecord, 
     }
     let mut scene = Scene::build(file, &ModelOptions::default())?;
     scene.initialize_muscles()?;
+    let mut observer = observer(&scene)?;
     let samples = (spec.duration_s / spec.output_interval_s + 1e-9).floor() as usize + 1;
     let mut record = TrialRecord::default();
-    record.push(sample(&scene, spec));
-    for _ in 1..samples {
-        for _ in 0..per_sample {
-            scene.step()?;
+    for n in 0..samples {
+        if n > 0 {
+            for _ in 0..per_sample {
+                scene.step()?;
+            }
         }
         record.push(sample(&scene, spec));
+        if let Some(o) = observer.as_mut() {
+            o.sample(&scene)?;
+        }
+    }
+    if let Some(o) = observer {
+        o.finish()?;
     }
     Ok(record)
 }

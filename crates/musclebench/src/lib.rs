@@ -3,7 +3,8 @@
 //! * [`simulate`]: one muscle driven by a prescribed path length and control history
 //!   (`musclebench simulate`);
 //! * [`input`]: reading and validating such a history from CSV;
-//! * [`scene`]: a scene file run headless, its probes written as CSV (`musclebench scene`).
+//! * [`scene`]: a scene file run headless, its probes written as CSV (`musclebench scene`);
+//! * [`run`]: the benchmark of the study (`musclebench run`).
 //!
 //! ```no_run
 //! use musclebench::simulate::{SimulateOptions, simulate};
@@ -22,5 +23,6 @@
 //! ```
 
 pub mod input;
+pub mod run;
 pub mod scene;
 pub mod simulate;

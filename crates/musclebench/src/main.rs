@@ -21,6 +21,43 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the benchmark of the study: every trial of an experiment (or of all four) for each
+    /// model on the one-muscle rig, the paper's analyses, summary.json, report.md, figures.
+    Run {
+        /// force-length, force-velocity, active-lengthening, impedance or all.
+        experiment: String,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The models, comma separated.
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            default_value = "mat156,ehtm,vexat"
+        )]
+        models: Vec<Model>,
+        /// Experimental data directory [default: $MUSCLEBENCH_DATA, else ../shared/data
+        /// beside the workspace].
+        #[arg(long)]
+        data: Option<PathBuf>,
+        /// Also write one Rerun recording per trial into OUT/recordings/.
+        #[arg(long)]
+        record: bool,
+        /// Worker threads [default: one per core].
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Run the reduced trial set of the test suite instead of every trial.
+        #[arg(long)]
+        smoke: bool,
+        /// Coherence-squared threshold of the impedance band (the published scripts: 0.5; the
+        /// paper's text: 0.67).
+        #[arg(long, default_value_t = 0.5)]
+        coherence_threshold: f64,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Drive one muscle with a prescribed path length and activation or excitation history.
     Simulate {
         /// The model.
@@ -101,6 +138,46 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
+        Command::Run {
+            experiment,
+            out,
+            models,
+            data,
+            record,
+            threads,
+            smoke,
+            coherence_threshold,
+            quiet,
+        } => {
+            let report = musclebench::run::run(&musclebench::run::BenchmarkOptions {
+                experiment,
+                out: out.clone(),
+                models: models.into_iter().map(model_kind).collect(),
+                data,
+                record,
+                threads,
+                smoke,
+                coherence_threshold,
+                progress_bar: !quiet,
+            })?;
+            match &report.data {
+                benchmark::data::DataLocation::Found { dir, how } => {
+                    println!("experimental data: {} ({how})", dir.display())
+                }
+                benchmark::data::DataLocation::Missing(why) => println!(
+                    "experimental data not found: {why}; the simulations and model-only metrics ran, the comparisons were skipped"
+                ),
+            }
+            println!(
+                "{} trials in {:.1} s; wrote {}/summary.json, {}/report.md and {} other files",
+                report.summary.trials,
+                report.wall_time_s,
+                out.display(),
+                out.display(),
+                report.summary.files.len().saturating_sub(2)
+            );
+            Ok(())
+        }
         Command::Simulate {
             model,
             params,
@@ -111,11 +188,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             resample,
             init,
         } => {
-            let model = match model {
-                Model::Mat156 => ModelKind::Mat156,
-                Model::Ehtm => ModelKind::Ehtm,
-                Model::Vexat => ModelKind::Vexat,
-            };
+            let model = model_kind(model);
             let initialization = initialization(init);
             let summary = simulate(&SimulateOptions {
                 model,
@@ -166,6 +239,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             );
             Ok(())
         }
+    }
+}
+
+fn model_kind(model: Model) -> ModelKind {
+    match model {
+        Model::Mat156 => ModelKind::Mat156,
+        Model::Ehtm => ModelKind::Ehtm,
+        Model::Vexat => ModelKind::Vexat,
     }
 }
 

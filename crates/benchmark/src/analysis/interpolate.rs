@@ -97,13 +97,22 @@ mod tests {
             assert_eq!(interp_linear(&xs, &ys, *x, Extrapolation::None), Some(y));
         }
         // Below the range: the first segment's line, slope -3.
-        assert_eq!(interp_linear(&xs, &ys, -1.0, Extrapolation::Linear), Some(5.0));
+        assert_eq!(
+            interp_linear(&xs, &ys, -1.0, Extrapolation::Linear),
+            Some(5.0)
+        );
     }
 
     #[test]
     fn too_few_points_or_mismatched_lengths_give_none() {
-        assert_eq!(interp_linear(&[1.0], &[1.0], 1.0, Extrapolation::Linear), None);
-        assert_eq!(interp_linear(&[1.0, 2.0], &[1.0], 1.0, Extrapolation::Linear), None);
+        assert_eq!(
+            interp_linear(&[1.0], &[1.0], 1.0, Extrapolation::Linear),
+            None
+        );
+        assert_eq!(
+            interp_linear(&[1.0, 2.0], &[1.0], 1.0, Extrapolation::Linear),
+            None
+        );
         assert_eq!(rms(&[]), None);
     }
 }

@@ -1,3 +1,8 @@
 //! The paper's analyses as pure functions on sampled signals.
 
+pub mod error;
+pub mod hill;
+pub mod impedance;
 pub mod interpolate;
+pub mod least_squares;
+pub mod spectral;

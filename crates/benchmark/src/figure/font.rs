@@ -1,13 +1,15 @@
 //! Discovery and one-time registration of the TrueType font the figures are drawn with.
 //!
 //! plotters' `ab_glyph` text backend has no access to the system's font configuration: a
-//! font file must be read and registered at run time. The file comes from the environment
-//! variable [`FONT_ENV_VAR`] when it is set, otherwise from a list of common locations of
-//! DejaVu Sans and Liberation Sans on Debian/Ubuntu, Fedora, Arch and macOS.
+//! font file must be read and registered at run time; the figures' own text drawing (see
+//! `text.rs`) uses the same parsed font. The file comes from the environment variable
+//! [`FONT_ENV_VAR`] when it is set, otherwise from a list of common locations of DejaVu
+//! Sans and Liberation Sans on Debian/Ubuntu, Fedora, Arch and macOS.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use ab_glyph::FontRef;
 use plotters::style::{FontStyle, register_font};
 
 /// The environment variable that names the `.ttf` file to draw figure text with. When it is
@@ -108,6 +110,14 @@ pub fn find_font(candidates: &[PathBuf]) -> Result<PathBuf, FontError> {
         })
 }
 
+/// A font file read, leaked and registered with plotters.
+struct RegisteredFont {
+    /// Where it was read from.
+    path: PathBuf,
+    /// The parsed font.
+    font: FontRef<'static>,
+}
+
 /// Finds the font (see [`font_candidates`]) and registers it with plotters, once per
 /// process; returns the path of the registered font.
 ///
@@ -117,26 +127,38 @@ pub fn find_font(candidates: &[PathBuf]) -> Result<PathBuf, FontError> {
 /// # Errors
 /// The [`FontError`] of the first call.
 pub fn ensure_font() -> Result<&'static Path, FontError> {
-    static REGISTERED: OnceLock<Result<PathBuf, FontError>> = OnceLock::new();
+    registered().map(|registered| registered.path.as_path())
+}
+
+/// The registered font (see [`ensure_font`]).
+pub(super) fn figure_font() -> Result<&'static FontRef<'static>, FontError> {
+    registered().map(|registered| &registered.font)
+}
+
+/// The outcome of the one registration of the process.
+fn registered() -> Result<&'static RegisteredFont, FontError> {
+    static REGISTERED: OnceLock<Result<RegisteredFont, FontError>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
             let path = find_font(&font_candidates())?;
-            register(&path)?;
-            Ok(path)
+            let font = register(&path)?;
+            Ok(RegisteredFont { path, font })
         })
         .as_ref()
-        .map(PathBuf::as_path)
         .map_err(Clone::clone)
 }
 
-/// Reads the font at `path` and registers it as [`FONT_FAMILY`].
-fn register(path: &Path) -> Result<(), FontError> {
+/// Reads and parses the font at `path` and registers it with plotters as [`FONT_FAMILY`].
+fn register(path: &Path) -> Result<FontRef<'static>, FontError> {
     let bytes = std::fs::read(path).map_err(|e| FontError::Unreadable {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
-    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-    register_font(FONT_FAMILY, FontStyle::Normal, bytes).map_err(|_| FontError::Invalid {
+    let invalid = || FontError::Invalid {
         path: path.to_path_buf(),
-    })
+    };
+    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+    let font = FontRef::try_from_slice(bytes).map_err(|_| invalid())?;
+    register_font(FONT_FAMILY, FontStyle::Normal, bytes).map_err(|_| invalid())?;
+    Ok(font)
 }

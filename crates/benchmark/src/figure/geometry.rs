@@ -12,6 +12,35 @@ const CORNER_WIDTH: f64 = 0.4;
 /// Height of a corner region, as a fraction of the plotted height.
 const CORNER_HEIGHT: f64 = 0.35;
 
+/// Height of the band above a horizontal line that its label occupies, as a fraction of the
+/// plotted height.
+const LABEL_BAND_HEIGHT: f64 = 0.1;
+
+/// Tick mantissas of a logarithmic axis, sparsest first.
+const LOG_MANTISSAS: [&[f64]; 3] = [
+    &[1.0],
+    &[1.0, 2.0, 5.0],
+    &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0],
+];
+
+/// Fewest labelled ticks wanted on a logarithmic axis.
+const MIN_LOG_TICKS: usize = 3;
+
+/// Most labelled ticks on a logarithmic axis.
+const MAX_LOG_TICKS: usize = 10;
+
+/// Most minor grid lines on a logarithmic axis (none beyond).
+const MAX_LOG_MINOR: usize = 100;
+
+/// The ticks of a logarithmic axis.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct LogTicks {
+    /// Labelled ticks with grid lines.
+    pub(super) labelled: Vec<f64>,
+    /// Unlabelled minor grid lines (the other integer multiples of powers of ten).
+    pub(super) minor: Vec<f64>,
+}
+
 /// One axis of a panel: the plotted range and whether it is logarithmic.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Axis {
@@ -35,12 +64,12 @@ impl Axis {
     }
 
     /// The inverse of [`Axis::to_linear`].
-    fn from_linear(self, u: f64) -> f64 {
+    fn value_at_linear(self, u: f64) -> f64 {
         if self.log { u.exp() } else { u }
     }
 
     /// Whether `v` lies in the plotted range.
-    fn contains(self, v: f64) -> bool {
+    pub(super) fn contains(self, v: f64) -> bool {
         Self::accepts(self.log, v) && (self.lo..=self.hi).contains(&v)
     }
 
@@ -63,7 +92,11 @@ impl Axis {
         let (lo, hi) = if lo > hi {
             (0.0, if log { 10f64.ln() } else { 1.0 })
         } else if lo == hi {
-            let half = if log || lo == 0.0 { 0.5 } else { 0.1 * lo.abs() };
+            let half = if log || lo == 0.0 {
+                0.5
+            } else {
+                0.1 * lo.abs()
+            };
             (lo - half, hi + half)
         } else {
             let margin = MARGIN_FRACTION * (hi - lo);
@@ -71,10 +104,40 @@ impl Axis {
         };
         let axis = Self { lo, hi, log };
         Self {
-            lo: axis.from_linear(lo),
-            hi: axis.from_linear(hi),
+            lo: axis.value_at_linear(lo),
+            hi: axis.value_at_linear(hi),
             log,
         }
+    }
+
+    /// Ticks of a logarithmic axis: the sparsest of decades, 1-2-5 or 1…9 multiples of
+    /// powers of ten that gives [`MIN_LOG_TICKS`] labels, thinned to [`MAX_LOG_TICKS`].
+    pub(super) fn log_ticks(self) -> LogTicks {
+        let multiples = |mantissas: &[f64]| self.decade_multiples(mantissas);
+        let labelled = LOG_MANTISSAS
+            .iter()
+            .map(|mantissas| multiples(mantissas))
+            .find(|ticks| ticks.len() >= MIN_LOG_TICKS)
+            .unwrap_or_else(|| multiples(LOG_MANTISSAS[2]));
+        let step = labelled.len().div_ceil(MAX_LOG_TICKS).max(1);
+        let labelled: Vec<f64> = labelled.into_iter().step_by(step).collect();
+        let mut minor = multiples(LOG_MANTISSAS[2]);
+        minor.retain(|v| !labelled.contains(v));
+        if minor.len() > MAX_LOG_MINOR {
+            minor.clear();
+        }
+        LogTicks { labelled, minor }
+    }
+
+    /// The values `m * 10^k` in the axis range for the given mantissas `m`.
+    fn decade_multiples(self, mantissas: &[f64]) -> Vec<f64> {
+        let tolerance = 1e-9;
+        let (lo, hi) = (self.lo * (1.0 - tolerance), self.hi * (1.0 + tolerance));
+        let decades = lo.log10().floor() as i32..=hi.log10().floor() as i32;
+        decades
+            .flat_map(|k| mantissas.iter().map(move |m| m * 10_f64.powi(k)))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
     }
 
     /// The axis with the user's range, validated, or the automatic one over `values`.
@@ -124,7 +187,13 @@ impl Bounds {
                 .flat_map(|s| s.points.iter().copied())
                 .filter(|&(x, y)| Axis::accepts(panel.x_log, x) && y.is_finite())
         };
-        let x = Axis::resolve(panel, "x", panel.x_range, panel.x_log, points().map(|p| p.0))?;
+        let x = Axis::resolve(
+            panel,
+            "x",
+            panel.x_range,
+            panel.x_log,
+            points().map(|p| p.0),
+        )?;
         let ys = points()
             .filter(|&(px, _)| x.contains(px))
             .map(|p| p.1)
@@ -134,7 +203,7 @@ impl Bounds {
     }
 
     /// Whether the point lies in the box.
-    pub(super) fn contains(&self, (x, y): (f64, f64)) -> bool {
+    fn contains(&self, (x, y): (f64, f64)) -> bool {
         self.x.contains(x) && self.y.contains(y)
     }
 
@@ -202,7 +271,7 @@ impl Bounds {
         if t0 > t1 {
             return None;
         }
-        let at = |t: f64| (self.x.from_linear(ax + t * dx), a.1 + t * dy);
+        let at = |t: f64| (self.x.value_at_linear(ax + t * dx), a.1 + t * dy);
         Some(ClippedSegment {
             start: at(t0),
             end: at(t1),
@@ -211,17 +280,22 @@ impl Bounds {
         })
     }
 
+    /// The points of `panel` inside the box as fractions of its width and height (0 at the
+    /// left and bottom).
+    fn fractions<'p>(&'p self, panel: &'p Panel) -> impl Iterator<Item = (f64, f64)> + 'p {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter(|&p| self.contains(p))
+            .map(|(x, y)| (self.x.fraction(x), self.y.fraction(y)))
+    }
+
     /// The corners ordered from the fewest to the most points of `panel` inside them; ties
     /// keep the preference upper right, upper left, lower right, lower left.
     pub(super) fn corners_by_emptiness(&self, panel: &Panel) -> [Corner; 4] {
         let mut counts = Corner::ALL.map(|corner| (corner, 0_usize));
-        let inside = panel
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().copied())
-            .filter(|&p| self.contains(p));
-        for (x, y) in inside {
-            let (fx, fy) = (self.x.fraction(x), self.y.fraction(y));
+        for (fx, fy) in self.fractions(panel) {
             for (corner, count) in &mut counts {
                 if corner.covers(fx, fy) {
                     *count += 1;
@@ -231,6 +305,40 @@ impl Bounds {
         counts.sort_by_key(|&(_, count)| count);
         counts.map(|(corner, _)| corner)
     }
+
+    /// The end of a horizontal line at `y` where its label goes: not under a box in one of
+    /// the `taken` corners if possible, then the end with fewer points of `panel` just above
+    /// the line; the right end on a tie.
+    pub(super) fn label_end(&self, panel: &Panel, y: f64, taken: &[Corner]) -> End {
+        let line = self.y.fraction(y);
+        let band = (line, line + LABEL_BAND_HEIGHT);
+        let (mut left, mut right) = (0_usize, 0_usize);
+        for (fx, fy) in self.fractions(panel) {
+            if (band.0..=band.1).contains(&fy) {
+                left += usize::from(fx <= CORNER_WIDTH);
+                right += usize::from(fx >= 1.0 - CORNER_WIDTH);
+            }
+        }
+        let blocked = |end: End| {
+            taken
+                .iter()
+                .any(|corner| corner.end() == end && corner.overlaps(band))
+        };
+        if (blocked(End::Right), right) <= (blocked(End::Left), left) {
+            End::Right
+        } else {
+            End::Left
+        }
+    }
+}
+
+/// An end of a horizontal line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum End {
+    /// The left end.
+    Left,
+    /// The right end.
+    Right,
 }
 
 /// Appends the current polyline to `runs` when it has a segment, and empties it.
@@ -296,6 +404,25 @@ impl Corner {
         matches!(self, Self::UpperRight | Self::LowerRight)
     }
 
+    /// The side of the corner.
+    fn end(self) -> End {
+        if self.is_right() {
+            End::Right
+        } else {
+            End::Left
+        }
+    }
+
+    /// Whether the corner region's vertical extent meets the band `(bottom, top)` (fractions
+    /// of the plotted height).
+    fn overlaps(self, (bottom, top): (f64, f64)) -> bool {
+        if self.is_top() {
+            top >= 1.0 - CORNER_HEIGHT
+        } else {
+            bottom <= CORNER_HEIGHT
+        }
+    }
+
     /// Whether the corner is at the top.
     pub(super) fn is_top(self) -> bool {
         matches!(self, Self::UpperRight | Self::UpperLeft)
@@ -328,8 +455,16 @@ mod tests {
 
     fn linear_box() -> Bounds {
         Bounds {
-            x: Axis { lo: 0.0, hi: 1.0, log: false },
-            y: Axis { lo: 0.0, hi: 1.0, log: false },
+            x: Axis {
+                lo: 0.0,
+                hi: 1.0,
+                log: false,
+            },
+            y: Axis {
+                lo: 0.0,
+                hi: 1.0,
+                log: false,
+            },
         }
     }
 
@@ -386,16 +521,28 @@ mod tests {
 
     #[test]
     fn nan_breaks_a_line() {
-        let points = [(0.1, 0.1), (0.2, 0.2), (f64::NAN, 0.3), (0.4, 0.4), (0.5, 0.5)];
+        let points = [
+            (0.1, 0.1),
+            (0.2, 0.2),
+            (f64::NAN, 0.3),
+            (0.4, 0.4),
+            (0.5, 0.5),
+        ];
         let runs = linear_box().clipped_runs(&points);
-        assert_eq!(runs, vec![vec![(0.1, 0.1), (0.2, 0.2)], vec![(0.4, 0.4), (0.5, 0.5)]]);
+        assert_eq!(
+            runs,
+            vec![vec![(0.1, 0.1), (0.2, 0.2)], vec![(0.4, 0.4), (0.5, 0.5)]]
+        );
     }
 
     #[test]
     fn lines_are_clipped_to_the_box() {
         let points = [(0.5, 0.5), (0.5, 1.5), (0.6, 1.5), (0.6, 0.5)];
         let runs = linear_box().clipped_runs(&points);
-        assert_eq!(runs, vec![vec![(0.5, 0.5), (0.5, 1.0)], vec![(0.6, 1.0), (0.6, 0.5)]]);
+        assert_eq!(
+            runs,
+            vec![vec![(0.5, 0.5), (0.5, 1.0)], vec![(0.6, 1.0), (0.6, 0.5)]]
+        );
     }
 
     #[test]
@@ -409,7 +556,48 @@ mod tests {
             )],
             ..Panel::default()
         };
-        assert_eq!(linear_box().corners_by_emptiness(&panel)[0], Corner::LowerLeft);
+        assert_eq!(
+            linear_box().corners_by_emptiness(&panel)[0],
+            Corner::LowerLeft
+        );
+    }
+
+    #[test]
+    fn line_label_avoids_the_data() {
+        let panel = Panel {
+            series: vec![Series::new(
+                "s",
+                vec![(0.9, 0.55), (0.8, 0.52)],
+                SeriesStyle::Markers,
+                Color::rgb(0, 0, 0),
+            )],
+            ..Panel::default()
+        };
+        let bounds = linear_box();
+        assert_eq!(bounds.label_end(&panel, 0.5, &[]), End::Left);
+        assert_eq!(bounds.label_end(&panel, 0.1, &[]), End::Right);
+        assert_eq!(
+            bounds.label_end(&panel, 0.1, &[Corner::LowerRight]),
+            End::Left
+        );
+        assert_eq!(
+            bounds.label_end(&panel, 0.1, &[Corner::UpperRight]),
+            End::Right
+        );
+    }
+
+    #[test]
+    fn log_ticks_are_decades_or_denser_for_short_ranges() {
+        let log = |lo, hi| Axis { lo, hi, log: true }.log_ticks();
+        assert_eq!(log(0.8, 120.0).labelled, vec![1.0, 10.0, 100.0]);
+        assert_eq!(log(0.8, 120.0).minor.len(), 2 + 8 + 8);
+        assert_eq!(log(1.5, 12.0).labelled.len(), 3);
+        assert_eq!(
+            log(21.0, 89.0).labelled,
+            vec![30.0, 40.0, 50.0, 60.0, 70.0, 80.0]
+        );
+        assert!(log(1e-200, 1e200).labelled.len() <= MAX_LOG_TICKS);
+        assert!(log(1e-200, 1e200).minor.is_empty());
     }
 
     #[test]

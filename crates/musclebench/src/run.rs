@@ -1,0 +1,187 @@
+//! `musclebench run`: the benchmark of the study, one experiment or all four, for the chosen
+//! models, with a progress bar, trials in parallel.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use benchmark::BenchmarkError;
+use benchmark::data::DataLocation;
+use benchmark::experiment::{Experiment, Scope};
+use benchmark::experiments::active_lengthening::ActiveLengthening;
+use benchmark::experiments::force_length::ForceLength;
+use benchmark::experiments::force_velocity::ForceVelocity;
+use benchmark::experiments::impedance::Impedance;
+use benchmark::runner::{RunOptions, RunSummary, run_benchmark_observed};
+use benchmark::trial::{ObserverFactory, ProjectPaths, workspace_root};
+use muscle::ModelKind;
+
+/// What `musclebench run` was asked to do.
+#[derive(Debug, Clone)]
+pub struct BenchmarkOptions {
+    /// `force-length`, `force-velocity`, `active-lengthening`, `impedance` or `all`.
+    pub experiment: String,
+    /// Output directory.
+    pub out: PathBuf,
+    /// The models, in report order.
+    pub models: Vec<ModelKind>,
+    /// `--data`: the experimental data directory.
+    pub data: Option<PathBuf>,
+    /// `--record`: one Rerun recording per trial under `out/recordings/`.
+    pub record: bool,
+    /// Worker threads (0: one per available core).
+    pub threads: usize,
+    /// The reduced trial set of the test suite instead of every trial.
+    pub smoke: bool,
+    /// Coherence-squared threshold of the impedance analysis.
+    pub coherence_threshold: f64,
+    /// Whether to draw a progress bar.
+    pub progress_bar: bool,
+}
+
+/// Why a benchmark run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// An unknown experiment name.
+    #[error(
+        "unknown experiment `{0}`: expected force-length, force-velocity, active-lengthening, impedance or all"
+    )]
+    UnknownExperiment(String),
+    /// The benchmark failed.
+    #[error(transparent)]
+    Benchmark(#[from] BenchmarkError),
+    /// `--record` in a build without Rerun.
+    #[error("--record: this musclebench was built without the `rerun` feature")]
+    NoRerun,
+}
+
+/// What a finished run reports.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// The runner's summary.
+    pub summary: RunSummary,
+    /// Where the data were found, or why not.
+    pub data: DataLocation,
+    /// Wall time, s.
+    pub wall_time_s: f64,
+}
+
+/// Runs the benchmark as `options` say.
+pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
+    let started = Instant::now();
+    let root = workspace_root();
+    let data = DataLocation::locate(options.data.as_deref(), &root);
+    let impedance = Impedance::new(&data)?.with_coherence_threshold(options.coherence_threshold);
+    let all: [&dyn Experiment; 4] = [&ForceLength, &ForceVelocity, &ActiveLengthening, &impedance];
+    let chosen: Vec<&dyn Experiment> = if options.experiment == "all" {
+        all.to_vec()
+    } else {
+        let found = all
+            .iter()
+            .find(|e| e.command_name() == options.experiment)
+            .ok_or_else(|| RunError::UnknownExperiment(options.experiment.clone()))?;
+        vec![*found]
+    };
+    let threads = if options.threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        options.threads
+    };
+    let run_options = RunOptions {
+        models: options.models.clone(),
+        scope: if options.smoke {
+            Scope::Smoke
+        } else {
+            Scope::Full
+        },
+        threads,
+        out_dir: options.out.clone(),
+        data: data.clone(),
+        paths: ProjectPaths::in_workspace(&root),
+    };
+    let bar = options.progress_bar.then(|| {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} trials ({eta} left)",
+            )
+            .expect("a valid template"),
+        );
+        bar
+    });
+    let progress = |done: usize, total: usize| {
+        if let Some(bar) = &bar {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        }
+    };
+    let recordings = options.out.join("recordings");
+    let recorder = recorder_factory(&recordings, options.record)?;
+    let summary = run_benchmark_observed(&chosen, &run_options, &progress, recorder.as_deref())?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    Ok(RunReport {
+        summary,
+        data,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+#[cfg(feature = "rerun")]
+fn recorder_factory(dir: &Path, record: bool) -> Result<Option<Box<ObserverFactory>>, RunError> {
+    use benchmark::trial::SampleObserver;
+    use rapier_actuator::Scene;
+    use rapier_actuator::record::SceneRecorder;
+
+    struct Recorder {
+        file: PathBuf,
+        inner: SceneRecorder,
+    }
+    impl SampleObserver for Recorder {
+        fn sample(&mut self, scene: &Scene) -> Result<(), BenchmarkError> {
+            self.inner
+                .record(scene.view())
+                .map_err(|e| BenchmarkError::Output {
+                    file: self.file.clone(),
+                    message: e.to_string(),
+                })
+        }
+        fn finish(self: Box<Self>) -> Result<(), BenchmarkError> {
+            let file = self.file.clone();
+            self.inner.finish().map_err(|e| BenchmarkError::Output {
+                file,
+                message: e.to_string(),
+            })
+        }
+    }
+    if !record {
+        return Ok(None);
+    }
+    let dir = dir.to_path_buf();
+    Ok(Some(Box::new(
+        move |experiment: &str, spec: &benchmark::trial::TrialSpec, scene: &Scene| {
+            let folder = dir.join(experiment).join(spec.model().name());
+            let file = folder.join(format!("{}.rrd", spec.id));
+            let error = |message: String| BenchmarkError::Output {
+                file: file.clone(),
+                message,
+            };
+            std::fs::create_dir_all(&folder).map_err(|e| error(e.to_string()))?;
+            let inner =
+                SceneRecorder::to_file(&file, scene.view()).map_err(|e| error(e.to_string()))?;
+            Ok(Box::new(Recorder {
+                file: file.clone(),
+                inner,
+            }) as Box<dyn SampleObserver>)
+        },
+    )))
+}
+
+#[cfg(not(feature = "rerun"))]
+fn recorder_factory(_dir: &Path, record: bool) -> Result<Option<Box<ObserverFactory>>, RunError> {
+    if record {
+        Err(RunError::NoRerun)
+    } else {
+        Ok(None)
+    }
+}

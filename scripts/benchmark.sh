@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The main job: the full benchmark of the study (all four experiments, the three models) in
+# release mode, and the wall time of the run (the figure the README states).
+# Usage: bash scripts/benchmark.sh [OUT_DIR] [extra musclebench run options, e.g. --data DIR]
+# Output: OUT_DIR (default results/): summary.json, report.md, figures, a CSV per trial, and
+# OUT_DIR/timing.txt.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-results}
+shift || true
+# Without the `rerun` feature: the benchmark does not need it, and the build is much shorter.
+cargo build --release --locked -p musclebench --no-default-features
+bin=target/release/musclebench
+start=$(date +%s.%N)
+"$bin" run all --out "$out" "$@"
+end=$(date +%s.%N)
+wall=$(python3 -c "print(f'{$end - $start:.1f}')")
+cores=$(nproc)
+echo "musclebench run all: ${wall} s wall time on ${cores} cores ($(date -u +%Y-%m-%d))" | tee "$out/timing.txt"
