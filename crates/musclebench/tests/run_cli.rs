@@ -1,0 +1,128 @@
+//! `musclebench run` end to end on the smoke trial set: the files it writes, results that do
+//! not depend on the thread count, a run without the data directory, and its errors.
+
+use std::path::Path;
+use std::process::Command;
+
+fn musclebench(args: &[&str]) -> (bool, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_musclebench"))
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        output.status.success(),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+fn smoke_run(out: &Path, threads: &str, extra: &[&str]) -> serde_json::Value {
+    let out_arg = out.to_str().unwrap();
+    let mut args = vec![
+        "run",
+        "all",
+        "--smoke",
+        "--quiet",
+        "--threads",
+        threads,
+        "--out",
+        out_arg,
+    ];
+    args.extend_from_slice(extra);
+    let (ok, stdout, stderr) = musclebench(&args);
+    assert!(ok, "stdout: {stdout}\nstderr: {stderr}");
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+#[test]
+fn the_smoke_run_writes_summary_report_figures_and_trial_csvs_whatever_the_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = smoke_run(&dir.path().join("one"), "1", &[]);
+    let two = smoke_run(&dir.path().join("two"), "2", &[]);
+    // Deterministic: the same numbers from one worker as from two.
+    assert_eq!(one, two);
+    for experiment in [
+        "force_length",
+        "force_velocity",
+        "active_lengthening",
+        "impedance",
+    ] {
+        for model in ["mat156", "ehtm", "vexat"] {
+            assert!(
+                one[experiment][model].is_object(),
+                "{experiment}.{model} missing"
+            );
+        }
+    }
+    // Keys the issue names, with the conventions it states.
+    let vaf = one["impedance"]["vexat"]["perturbation_1p6mm_90hz"]["vaf"]
+        .as_f64()
+        .unwrap();
+    assert!(vaf > 0.0 && vaf < 1.0, "vaf is a fraction: {vaf}");
+    let rupture =
+        &one["active_lengthening"]["mat156"]["injury_52mm"]["27mmps"]["rupture_length_norm"];
+    assert!(
+        rupture.is_null(),
+        "MAT_156 never reaches rupture: {rupture}"
+    );
+    let report = std::fs::read_to_string(dir.path().join("one/report.md")).unwrap();
+    for heading in [
+        "## Force-length",
+        "## Force-velocity",
+        "## Active lengthening",
+        "## Impedance",
+    ] {
+        assert!(report.contains(heading), "report lacks {heading}");
+    }
+    for figure in [
+        "force_length/fig3.png",
+        "force_velocity/fig4.png",
+        "active_lengthening/figC10_27mmps.png",
+        "impedance/fig8_1p6mm_90hz.png",
+    ] {
+        let bytes = std::fs::read(dir.path().join("one").join(figure)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{figure} is not a PNG");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("one/force_length/vexat/passive_ramp.csv"))
+        .unwrap();
+    assert!(csv.starts_with("time_s,path_length_m,path_velocity_m_per_s,activation,force_n"));
+    assert_eq!(csv.lines().count(), 1 + 201, "2 s at 0.01 s from t = 0");
+}
+
+#[test]
+fn without_the_data_directory_the_simulations_run_and_the_report_says_what_was_skipped() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no_data_here");
+    let summary = smoke_run(
+        &dir.path().join("out"),
+        "2",
+        &["--data", missing.to_str().unwrap()],
+    );
+    // Model-only metrics are there, comparisons with data are null.
+    let peak = &summary["active_lengthening"]["vexat"]["trials"]["9mm_27mmps"]["peak_force_n"];
+    assert!(peak.as_f64().is_some_and(|f| f > 30.0), "peak {peak}");
+    let rmse = &summary["active_lengthening"]["vexat"]["trials"]["9mm_27mmps"]["rmse_ramp_n"];
+    assert!(rmse.is_null(), "no data, no RMSE: {rmse}");
+    let report = std::fs::read_to_string(dir.path().join("out/report.md")).unwrap();
+    assert!(
+        report.contains("not found"),
+        "the report says the data are missing"
+    );
+    assert!(report.contains("## Skipped comparisons"));
+    assert!(
+        report.contains(missing.to_str().unwrap()),
+        "the report names the directory tried"
+    );
+}
+
+#[test]
+fn an_unknown_experiment_is_an_error_that_lists_the_known_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, _, stderr) = musclebench(&["run", "stiffness", "--out", dir.path().to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("unknown experiment `stiffness`") && stderr.contains("force-velocity"),
+        "{stderr}"
+    );
+}
