@@ -63,7 +63,7 @@ impl DataLocation {
         let beside = workspace_root.join("../shared/data");
         if beside.is_dir() {
             return Self::Found {
-                dir: beside,
+                dir: beside.canonicalize().unwrap_or(beside),
                 how: "../shared/data beside the workspace".to_string(),
             };
         }

@@ -126,3 +126,41 @@ fn an_unknown_experiment_is_an_error_that_lists_the_known_ones() {
         "{stderr}"
     );
 }
+
+#[cfg(feature = "rerun")]
+#[test]
+fn record_writes_one_rerun_recording_per_trial() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let (ok, stdout, stderr) = musclebench(&[
+        "run",
+        "force-length",
+        "--smoke",
+        "--quiet",
+        "--record",
+        "--out",
+        out,
+    ]);
+    assert!(ok, "stdout: {stdout}\nstderr: {stderr}");
+    for model in ["mat156", "ehtm", "vexat"] {
+        for trial in [
+            "isometric_max_n0p80",
+            "isometric_max_n1p00",
+            "isometric_submax_n1p00",
+            "passive_ramp",
+        ] {
+            let file = dir
+                .path()
+                .join(format!("recordings/force_length/{model}/{trial}.rrd"));
+            let bytes = std::fs::read(&file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+            // A Rerun recording file (RRF2 framing) with more than its header.
+            assert_eq!(&bytes[..4], b"RRF2", "{}", file.display());
+            assert!(
+                bytes.len() > 10_000,
+                "{}: only {} bytes",
+                file.display(),
+                bytes.len()
+            );
+        }
+    }
+}

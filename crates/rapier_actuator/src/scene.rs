@@ -37,7 +37,7 @@
 //! # body = "carriage", motion = "translation" (m) or "rotation" (rad), axis = [1.0, 0.0, 0.0]
 //!
 //! [[initial_joints]]               # optional: start away from the URDF's zero pose
-//! joint = "slide"                  # any prismatic or revolute joint (impulse joint model)
+//! joint = "slide"                  # any prismatic or revolute joint (either joint model)
 //! position = 0.0                   # rad or m
 //! velocity = 0.0                   # rad/s or m/s
 //!
@@ -59,9 +59,9 @@ use muscle::curves::LinearCurve;
 use muscle::params::{Bounds, TableReader};
 use muscle::stepping::ControlKind;
 use muscle::{ModelKind, ModelOptions, ParamError, build_model};
-use rapier3d::dynamics::{RigidBodyHandle, RigidBodyType};
-use rapier3d::math::Vector;
+use rapier3d::dynamics::{MultibodyIndex, RigidBodyHandle, RigidBodyType};
 use rapier3d::math::glamx::glam::DVec3;
+use rapier3d::math::{Real, Vector};
 use rapier3d::prelude::PhysicsWorld;
 
 use crate::control::ControlSource;
@@ -187,10 +187,14 @@ pub enum DriverTarget {
     },
 }
 
-/// An initial joint coordinate and rate of a scene file.
+/// An initial joint coordinate and rate of a scene file, for a prismatic or revolute URDF joint
+/// with either joint model: impulse joints start with their links posed and moving accordingly,
+/// multibody joints with the coordinate and rate set on the multibody joint (and the links posed
+/// and moving accordingly). The coordinate has the sign of [`Scene::joint_coordinate`]: a
+/// rotation about, or a translation along, the URDF joint axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InitialJoint {
-    /// The URDF joint.
+    /// The URDF joint (prismatic or revolute).
     pub joint: String,
     /// Its coordinate at t = 0 (rad or m).
     pub position: f64,
@@ -523,6 +527,11 @@ fn read_csv_waveform(file: &Path, column: &str) -> Result<LinearCurve, SceneErro
 /// Poses the links for the scene's initial joint coordinates and gives them the velocities of
 /// the initial joint rates, walking the joint tree from its roots (joints not listed stay at
 /// coordinate 0 and rate 0).
+///
+/// With impulse joints the bodies are placed directly. With multibody joints the coordinate
+/// and rate are set on the multibody joint of the child link (its reduced coordinates, which
+/// Rapier integrates), forward kinematics places the bodies, and the bodies are given the
+/// velocities of the joint rates, so that poses and velocities agree before the first step.
 fn place_initial_joints(
     file: &SceneFile,
     skeleton: &Skeleton,
@@ -536,12 +545,7 @@ fn place_initial_joints(
         context,
         problem,
     };
-    if file.joint_model == JointModel::Multibody {
-        return Err(error(
-            "[[initial_joints]]".to_string(),
-            "initial joint coordinates need joint_model = \"impulse\"".to_string(),
-        ));
-    }
+    let mut listed: Vec<(&SkeletonJoint, &InitialJoint)> = Vec::new();
     for initial in &file.initial_joints {
         match skeleton.joint(&initial.joint) {
             None => {
@@ -556,7 +560,22 @@ fn place_initial_joints(
                     "only prismatic and revolute joints have a coordinate".to_string(),
                 ));
             }
-            Some(_) => {}
+            // A joint listed twice starts as its first entry says (as the tree walk reads it).
+            Some(j) if listed.iter().any(|(l, _)| l.name == j.name) => {}
+            Some(j) => listed.push((j, initial)),
+        }
+    }
+    // Multibody joints: find every degree of freedom before changing anything.
+    let mut dofs = Vec::new();
+    if file.joint_model == JointModel::Multibody {
+        for (joint, initial) in &listed {
+            let dof = multibody_dof(skeleton, joint, world).map_err(|problem| {
+                error(
+                    format!("initial coordinate of joint `{}`", initial.joint),
+                    problem,
+                )
+            })?;
+            dofs.push((dof, *initial));
         }
     }
     // Pose, origin velocity and angular velocity of every link, roots first.
@@ -601,6 +620,35 @@ fn place_initial_joints(
             break; // joints whose parent is not a link: left where the URDF put them
         }
     }
+    if file.joint_model == JointModel::Multibody {
+        // The reduced coordinates and rates, then the bodies from forward kinematics.
+        let mut multibodies: Vec<MultibodyIndex> = Vec::new();
+        for (dof, initial) in &dofs {
+            let Some(multibody) = world.multibody_joints.get_multibody_mut(dof.multibody) else {
+                continue; // found by `multibody_dof` just above
+            };
+            let mut displacement = vec![0.0; multibody.ndofs()];
+            let current = multibody
+                .link(dof.link)
+                .map_or(0.0, |link| link.joint().coords()[dof.axis]);
+            if let Some(d) = displacement.get_mut(dof.assembly) {
+                *d = (initial.position - f64::from(current)) as Real;
+            }
+            multibody.apply_displacements(&displacement);
+            if let Some(rate) = multibody.generalized_velocity_mut().get_mut(dof.assembly) {
+                *rate = initial.velocity as Real;
+            }
+            if !multibodies.contains(&dof.multibody) {
+                multibodies.push(dof.multibody);
+            }
+        }
+        for index in multibodies {
+            if let Some(multibody) = world.multibody_joints.get_multibody_mut(index) {
+                multibody.forward_kinematics(&world.bodies, true);
+                multibody.update_rigid_bodies(&mut world.bodies, true);
+            }
+        }
+    }
     for (name, pose, v, w) in &known {
         let Some(handle) = skeleton.link(name) else {
             continue;
@@ -609,14 +657,104 @@ fn place_initial_joints(
         if body.is_fixed() {
             continue;
         }
-        body.set_position(pose.to_rapier(), true);
-        body.recompute_mass_properties_from_colliders(&world.colliders);
+        if file.joint_model == JointModel::Impulse {
+            body.set_position(pose.to_rapier(), true);
+            body.recompute_mass_properties_from_colliders(&world.colliders);
+        }
         let com = BodyMotion::of_rapier_body(body).reference_point_m;
         let linvel = *v + w.cross(com - pose.translation_m);
         body.set_linvel(linvel.as_vec3(), true);
         body.set_angvel(w.as_vec3(), true);
     }
     Ok(())
+}
+
+/// Where a URDF joint's coordinate lives in a Rapier multibody.
+#[derive(Debug, Clone, Copy)]
+struct MultibodyDof {
+    /// The multibody.
+    multibody: MultibodyIndex,
+    /// The child link's id in the multibody.
+    link: usize,
+    /// The index of the free axis in the joint's spatial coordinates (0 = `LinX`, 3 = `AngX`).
+    axis: usize,
+    /// The index of the degree of freedom in the multibody's generalized velocities.
+    assembly: usize,
+}
+
+/// Finds the multibody degree of freedom of `joint` (prismatic or revolute): the multibody
+/// joint that carries its child link from its parent link, whose single free axis is the joint
+/// frame's x axis, the URDF axis (`rapier3d-urdf` builds the joint frames so), with the sign of
+/// [`SkeletonJoint::coordinate`]. Brings the multibody's root type up to date first, so that the
+/// degree-of-freedom indices are final (a fixed root drops its free-joint coordinates).
+fn multibody_dof(
+    skeleton: &Skeleton,
+    joint: &SkeletonJoint,
+    world: &mut PhysicsWorld,
+) -> Result<MultibodyDof, String> {
+    let body = |name: &str| {
+        skeleton
+            .link(name)
+            .ok_or_else(|| format!("the URDF has no link `{name}`"))
+    };
+    let (parent, child) = (body(&joint.parent)?, body(&joint.child)?);
+    let not_a_joint = || {
+        format!(
+            "no multibody joint connects link `{}` to link `{}`",
+            joint.child, joint.parent
+        )
+    };
+    let id = *world
+        .multibody_joints
+        .rigid_body_link(child)
+        .ok_or_else(not_a_joint)?;
+    let multibody = world
+        .multibody_joints
+        .get_multibody_mut(id.multibody)
+        .ok_or_else(not_a_joint)?;
+    // Forward kinematics needs every link's body, and every link but the root dynamic.
+    for (i, link) in multibody.links().enumerate() {
+        match world.bodies.get(link.rigid_body_handle()) {
+            Some(b) if i == 0 || b.is_dynamic() => {}
+            _ => {
+                return Err(format!(
+                    "the multibody of link `{}` has a link whose body is missing or not dynamic",
+                    joint.child
+                ));
+            }
+        }
+    }
+    multibody.forward_kinematics(&world.bodies, true);
+    let link = multibody.link(id.id).ok_or_else(not_a_joint)?;
+    let parent_body = link
+        .parent_id()
+        .and_then(|p| multibody.link(p))
+        .map(|p| p.rigid_body_handle());
+    if parent_body != Some(parent) {
+        return Err(not_a_joint());
+    }
+    let axis = match joint.kind {
+        JointKind::Prismatic => 0,
+        _ => 3,
+    };
+    let free = !link.joint().data.locked_axes.bits() & 0b11_1111;
+    if free != 1 << axis || link.joint().ndofs() != 1 {
+        return Err(format!(
+            "the multibody joint of link `{}` is not a single {} degree of freedom",
+            joint.child,
+            if axis == 0 {
+                "translational"
+            } else {
+                "rotational"
+            }
+        ));
+    }
+    Ok(MultibodyDof {
+        multibody: id.multibody,
+        link: id.id,
+        axis,
+        assembly: link.assembly_id(),
+    })
 }
 
 /// A kinematic joint driver, built.

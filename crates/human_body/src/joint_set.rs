@@ -1,0 +1,150 @@
+//! The joint-range file (`joints.toml`): every joint with its rotation axes and ranges.
+//!
+//! The URDF carries the hinge ranges as `<limit>`, but a URDF joint has room for one range only,
+//! and rapier3d-urdf applies no limits to spherical joints. This file lists the three rotations of
+//! each ball joint (order z, x, y, as the sheet's README prescribes for a revolute decomposition)
+//! and, for completeness, the hinges, so that a scene can limit the joints in code.
+
+use serde::{Deserialize, Serialize};
+
+use crate::sheet::{Joint, Sheet};
+
+/// Why a joint-range file could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}: not a joint-range file: {message}")]
+pub struct JointSetError {
+    /// The file (or a label for text).
+    pub file: String,
+    /// What is wrong, with the line where the parser gives one.
+    pub message: String,
+}
+
+/// The value of the `format` key of a joint-range file.
+pub const JOINT_SET_FORMAT: &str = "human_body joints 1";
+
+/// All joints of the body, as written to `joints.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointSet {
+    /// [`JOINT_SET_FORMAT`].
+    pub format: String,
+    /// The URDF whose joints these are.
+    pub urdf: String,
+    /// The joints, in sheet order.
+    #[serde(rename = "joint")]
+    pub joints: Vec<JointRanges>,
+}
+
+/// One joint and its rotations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointRanges {
+    /// The URDF joint name.
+    pub name: String,
+    /// `spherical` or `revolute` (the URDF joint type).
+    #[serde(rename = "type")]
+    pub joint_type: String,
+    /// The parent link.
+    pub parent: String,
+    /// The child link.
+    pub child: String,
+    /// The joint centre in the parent frame (m).
+    pub origin_in_parent_m: [f64; 3],
+    /// The rotations: one for a hinge, three (z, x, y) for a ball joint.
+    #[serde(rename = "rotation")]
+    pub rotations: Vec<JointRotation>,
+}
+
+/// One rotation of a joint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JointRotation {
+    /// The anatomical motion of a positive angle, as the sheet states it.
+    pub motion: String,
+    /// The axis in the parent frame.
+    pub axis_in_parent: [f64; 3],
+    /// The range (rad).
+    pub range_rad: [f64; 2],
+    /// Which field of the sheet the range comes from.
+    pub range_source: String,
+}
+
+impl JointSet {
+    /// The joints of `sheet`; `urdf` names the URDF file.
+    pub fn from_sheet(sheet: &Sheet, urdf: &str) -> JointSet {
+        let mut joints = Vec::new();
+        for segment in &sheet.segments {
+            let Some(parent) = &segment.parent else {
+                continue;
+            };
+            let (name, joint_type, origin, rotations) = match &segment.joint {
+                Joint::Free => continue,
+                Joint::Spherical(ball) => (
+                    &ball.name,
+                    "spherical",
+                    ball.origin_in_parent_m,
+                    ball.rotations
+                        .iter()
+                        .map(|r| JointRotation {
+                            motion: r.motion.clone(),
+                            axis_in_parent: r.axis_in_parent,
+                            range_rad: r.range_rad,
+                            range_source: r.range_source.clone(),
+                        })
+                        .collect(),
+                ),
+                Joint::Revolute(hinge) => (
+                    &hinge.name,
+                    "revolute",
+                    hinge.origin_in_parent_m,
+                    vec![JointRotation {
+                        motion: hinge.positive.clone(),
+                        axis_in_parent: hinge.axis_in_parent,
+                        range_rad: hinge.range_rad,
+                        range_source: hinge.range_source.clone(),
+                    }],
+                ),
+            };
+            joints.push(JointRanges {
+                name: name.clone(),
+                joint_type: joint_type.to_string(),
+                parent: parent.clone(),
+                child: segment.name.clone(),
+                origin_in_parent_m: origin,
+                rotations,
+            });
+        }
+        JointSet {
+            format: JOINT_SET_FORMAT.to_string(),
+            urdf: urdf.to_string(),
+            joints,
+        }
+    }
+
+    /// Parses joint-range TOML; `file` names the source in error messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<JointSet, JointSetError> {
+        let error = |message: String| JointSetError {
+            file: file.to_string(),
+            message,
+        };
+        let set: JointSet =
+            toml::from_str(text).map_err(|e| error(e.to_string().replace('\n', " ")))?;
+        if set.format != JOINT_SET_FORMAT {
+            return Err(error(format!(
+                "format is `{}`, expected `{JOINT_SET_FORMAT}`",
+                set.format
+            )));
+        }
+        Ok(set)
+    }
+
+    /// The TOML text of the set (without the header comment).
+    pub fn to_toml_string(&self) -> Result<String, JointSetError> {
+        toml::to_string(self).map_err(|e| JointSetError {
+            file: String::from("(writing)"),
+            message: e.to_string(),
+        })
+    }
+
+    /// The joint called `name`.
+    pub fn joint(&self, name: &str) -> Option<&JointRanges> {
+        self.joints.iter().find(|j| j.name == name)
+    }
+}

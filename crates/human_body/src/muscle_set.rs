@@ -1,0 +1,364 @@
+//! The muscle-set file (`muscles.toml`): the 70 lines of action in link frames, with their
+//! architecture, written from and read back into [`MuscleSet`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::sheet::{PointKind, Sheet};
+
+/// Why a muscle set could not be built or read.
+#[derive(Debug, thiserror::Error)]
+pub enum MuscleSetError {
+    /// A point refers to a coordinate that maps to no joint of the body.
+    #[error(
+        "muscle {muscle}, point {point}: coordinate `{coordinate}` maps to no joint of the body"
+    )]
+    UnknownCoordinate {
+        /// The muscle.
+        muscle: String,
+        /// The point's index in the muscle's path.
+        point: usize,
+        /// The coordinate name.
+        coordinate: String,
+    },
+    /// The set cannot be written as TOML.
+    #[error("cannot write the muscle set as TOML: {message}")]
+    Serialize {
+        /// The serializer's message.
+        message: String,
+    },
+    /// The TOML text does not describe a muscle set.
+    #[error("{file}: not a muscle set: {message}")]
+    Toml {
+        /// The file (or a label for text).
+        file: String,
+        /// The parser's message, with the line.
+        message: String,
+    },
+}
+
+/// The maximum contraction velocity the sheet's README gives for all sources (optimal fibre
+/// lengths per second), used where the sheet's own field is `NaN`.
+pub const DEFAULT_MAX_CONTRACTION_VELOCITY_LO_PER_S: f64 = 10.0;
+
+/// The value of the `format` key of a muscle-set file.
+pub const MUSCLE_SET_FORMAT: &str = "human_body muscle set 1";
+
+/// All muscles of the body, as written to `muscles.toml`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MuscleSet {
+    /// [`MUSCLE_SET_FORMAT`].
+    pub format: String,
+    /// The URDF whose link names the points use.
+    pub urdf: String,
+    /// Body mass the forces refer to (kg).
+    pub body_mass_kg: f64,
+    /// Stature the geometry refers to (m).
+    pub stature_m: f64,
+    /// The coordinates that switch conditional points and move moving points.
+    #[serde(rename = "coordinate")]
+    pub coordinates: Vec<CoordinateMapping>,
+    /// The muscles, in sheet order.
+    #[serde(rename = "muscle")]
+    pub muscles: Vec<MuscleLine>,
+}
+
+/// A coordinate name of the sheet and the joint angle it is.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CoordinateMapping {
+    /// The sheet's (gait2392) name, e.g. `knee_angle_r`.
+    pub name: String,
+    /// The URDF joint.
+    pub joint: String,
+    /// Which angle of the joint, in words.
+    pub angle: String,
+}
+
+/// One muscle: architecture and path.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MuscleLine {
+    /// Name with side suffix.
+    pub name: String,
+    /// Functional group.
+    pub group: String,
+    /// `r` or `l`.
+    pub side: String,
+    /// The OpenSim muscle class the parameters come from.
+    pub source_type: String,
+    /// Maximum isometric force (N).
+    pub max_isometric_force_n: f64,
+    /// Maximum isometric force before Mortensen's strength scaling (N; neck muscles only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_isometric_force_unscaled_n: Option<f64>,
+    /// Optimal fibre length (m).
+    pub optimal_fiber_length_m: f64,
+    /// Tendon slack length (m).
+    pub tendon_slack_length_m: f64,
+    /// Pennation angle at optimal fibre length (rad).
+    pub pennation_angle_at_optimal_rad: f64,
+    /// Maximum contraction velocity (optimal fibre lengths per second).
+    pub max_contraction_velocity_lo_per_s: f64,
+    /// Where the maximum contraction velocity comes from when the sheet gives none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_contraction_velocity_note: Option<String>,
+    /// Path length at the reference pose (every joint angle 0), from the sheet (m).
+    pub reference_pose_path_length_m: f64,
+    /// Wrap objects of the source that were dropped (the path ignores them).
+    pub dropped_wrap_objects: Vec<String>,
+    /// The path points, origin to insertion.
+    #[serde(rename = "point")]
+    pub points: Vec<MusclePoint>,
+}
+
+/// A path point in its link frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum MusclePoint {
+    /// Always on the path.
+    Fixed {
+        /// The link.
+        link: String,
+        /// Position in the link frame (m).
+        position_m: [f64; 3],
+    },
+    /// On the path only while the coordinate lies in `range_rad` (bounds included).
+    Conditional {
+        /// The link.
+        link: String,
+        /// Position in the link frame (m).
+        position_m: [f64; 3],
+        /// The coordinate (see [`MuscleSet::coordinates`]).
+        coordinate: String,
+        /// Its joint.
+        joint: String,
+        /// The active range (rad).
+        range_rad: [f64; 2],
+    },
+    /// Moves in its link frame with the coordinate: each component is interpolated linearly in
+    /// its table and held constant beyond the table's ends.
+    Moving {
+        /// The link.
+        link: String,
+        /// Position in the link frame at coordinate 0 (m).
+        position_m: [f64; 3],
+        /// The coordinate (see [`MuscleSet::coordinates`]).
+        coordinate: String,
+        /// Its joint.
+        joint: String,
+        /// The x component against the coordinate.
+        x: PointTable,
+        /// The y component against the coordinate.
+        y: PointTable,
+        /// The z component against the coordinate.
+        z: PointTable,
+    },
+}
+
+impl MusclePoint {
+    /// The link the point is fixed to.
+    pub fn link(&self) -> &str {
+        match self {
+            MusclePoint::Fixed { link, .. }
+            | MusclePoint::Conditional { link, .. }
+            | MusclePoint::Moving { link, .. } => link,
+        }
+    }
+
+    /// Whether the point is on the path when its coordinate (if any) has `coordinate_rad`.
+    pub fn is_active(&self, coordinate_rad: f64) -> bool {
+        match self {
+            MusclePoint::Conditional { range_rad, .. } => {
+                range_rad[0] <= coordinate_rad && coordinate_rad <= range_rad[1]
+            }
+            _ => true,
+        }
+    }
+
+    /// The position in the link frame when its coordinate (if any) has `coordinate_rad` (m).
+    pub fn position_at(&self, coordinate_rad: f64) -> [f64; 3] {
+        match self {
+            MusclePoint::Fixed { position_m, .. } | MusclePoint::Conditional { position_m, .. } => {
+                *position_m
+            }
+            MusclePoint::Moving { x, y, z, .. } => [
+                x.evaluate(coordinate_rad),
+                y.evaluate(coordinate_rad),
+                z.evaluate(coordinate_rad),
+            ],
+        }
+    }
+
+    /// The coordinate the point depends on, if any.
+    pub fn coordinate(&self) -> Option<&str> {
+        match self {
+            MusclePoint::Fixed { .. } => None,
+            MusclePoint::Conditional { coordinate, .. }
+            | MusclePoint::Moving { coordinate, .. } => Some(coordinate),
+        }
+    }
+}
+
+/// One position component tabulated against a coordinate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointTable {
+    /// The source's spline type; linear interpolation of the knots is adequate (sheet README §4).
+    pub source_spline: String,
+    /// Coordinate values (rad), non-decreasing.
+    pub coordinate_rad: Vec<f64>,
+    /// The component (m) at each coordinate value.
+    pub position_m: Vec<f64>,
+}
+
+impl PointTable {
+    /// The component at `coordinate_rad`, interpolated linearly, constant beyond the ends.
+    pub fn evaluate(&self, coordinate_rad: f64) -> f64 {
+        crate::sheet::evaluate_table(&self.coordinate_rad, &self.position_m, coordinate_rad)
+    }
+}
+
+/// The joint and angle a sheet coordinate name denotes: `hip_flexion_<side>` is the first (z,
+/// flexion) angle of the `hip_<side>` ball joint in the z-x-y decomposition, `knee_angle_<side>`
+/// the angle of the `knee_<side>` hinge, both with the sheet's signs.
+fn coordinate_joint(coordinate: &str) -> Option<(String, &'static str)> {
+    if let Some(side) = coordinate.strip_prefix("hip_flexion_") {
+        Some((
+            format!("hip_{side}"),
+            "flexion (+): the first, z, rotation of the ball joint in z-x-y order",
+        ))
+    } else if let Some(side) = coordinate.strip_prefix("knee_angle_") {
+        Some((
+            format!("knee_{side}"),
+            "hinge angle about +z, flexion negative",
+        ))
+    } else {
+        None
+    }
+}
+
+impl MuscleSet {
+    /// The muscle set of `sheet`; `urdf` names the URDF file the link names refer to.
+    pub fn from_sheet(sheet: &Sheet, urdf: &str) -> Result<MuscleSet, MuscleSetError> {
+        let joint_names: Vec<&str> = sheet
+            .segments
+            .iter()
+            .filter_map(|s| s.joint.name())
+            .collect();
+        let mut coordinates: Vec<CoordinateMapping> = Vec::new();
+        let mut map = |muscle: &str, point: usize, coordinate: &str| {
+            let found = coordinate_joint(coordinate)
+                .filter(|(joint, _)| joint_names.contains(&joint.as_str()));
+            let Some((joint, angle)) = found else {
+                return Err(MuscleSetError::UnknownCoordinate {
+                    muscle: muscle.to_string(),
+                    point,
+                    coordinate: coordinate.to_string(),
+                });
+            };
+            if !coordinates.iter().any(|c| c.name == coordinate) {
+                coordinates.push(CoordinateMapping {
+                    name: coordinate.to_string(),
+                    joint: joint.clone(),
+                    angle: angle.to_string(),
+                });
+            }
+            Ok(joint)
+        };
+        let mut muscles = Vec::new();
+        for muscle in &sheet.muscles {
+            let mut points = Vec::new();
+            for (index, point) in muscle.points.iter().enumerate() {
+                let link = point.segment.clone();
+                let position_m = point.position_m;
+                points.push(match &point.kind {
+                    PointKind::Fixed => MusclePoint::Fixed { link, position_m },
+                    PointKind::Conditional {
+                        coordinate,
+                        range_rad,
+                    } => MusclePoint::Conditional {
+                        link,
+                        position_m,
+                        joint: map(&muscle.name, index, coordinate)?,
+                        coordinate: coordinate.clone(),
+                        range_rad: *range_rad,
+                    },
+                    PointKind::Moving(moving) => {
+                        let [x, y, z] = moving.tables.clone().map(|t| PointTable {
+                            source_spline: t.spline_type,
+                            coordinate_rad: t.coordinate_rad,
+                            position_m: t.position_m,
+                        });
+                        MusclePoint::Moving {
+                            link,
+                            position_m,
+                            joint: map(&muscle.name, index, &moving.coordinate)?,
+                            coordinate: moving.coordinate.clone(),
+                            x,
+                            y,
+                            z,
+                        }
+                    }
+                });
+            }
+            muscles.push(MuscleLine {
+                name: muscle.name.clone(),
+                group: muscle.group.clone(),
+                side: muscle.side.clone(),
+                source_type: muscle.source_type.clone(),
+                max_isometric_force_n: muscle.max_isometric_force_n,
+                max_isometric_force_unscaled_n: muscle.max_isometric_force_unscaled_n,
+                optimal_fiber_length_m: muscle.optimal_fiber_length_m,
+                tendon_slack_length_m: muscle.tendon_slack_length_m,
+                pennation_angle_at_optimal_rad: muscle.pennation_angle_at_optimal_rad,
+                max_contraction_velocity_lo_per_s: muscle
+                    .max_contraction_velocity_lo_per_s
+                    .unwrap_or(DEFAULT_MAX_CONTRACTION_VELOCITY_LO_PER_S),
+                max_contraction_velocity_note: muscle
+                    .max_contraction_velocity_lo_per_s
+                    .is_none()
+                    .then(|| {
+                        String::from(
+                            "NaN in the sheet; 10 from the sheet's README section 4 \
+                             (all sources use 10 optimal lengths per second)",
+                        )
+                    }),
+                reference_pose_path_length_m: muscle.reference_pose_path_length_m,
+                dropped_wrap_objects: muscle.dropped_wrap_objects.clone(),
+                points,
+            });
+        }
+        Ok(MuscleSet {
+            format: MUSCLE_SET_FORMAT.to_string(),
+            urdf: urdf.to_string(),
+            body_mass_kg: sheet.conventions.body_mass_kg,
+            stature_m: sheet.conventions.stature_as_assembled_m,
+            coordinates,
+            muscles,
+        })
+    }
+
+    /// Parses muscle-set TOML; `file` names the source in error messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<MuscleSet, MuscleSetError> {
+        let set: MuscleSet = toml::from_str(text).map_err(|e| MuscleSetError::Toml {
+            file: file.to_string(),
+            message: e.to_string().replace('\n', " "),
+        })?;
+        if set.format != MUSCLE_SET_FORMAT {
+            return Err(MuscleSetError::Toml {
+                file: file.to_string(),
+                message: format!("format is `{}`, expected `{MUSCLE_SET_FORMAT}`", set.format),
+            });
+        }
+        Ok(set)
+    }
+
+    /// The TOML text of the set (without the header comment).
+    pub fn to_toml_string(&self) -> Result<String, MuscleSetError> {
+        toml::to_string(self).map_err(|e| MuscleSetError::Serialize {
+            message: e.to_string(),
+        })
+    }
+
+    /// The muscle called `name`.
+    pub fn muscle(&self, name: &str) -> Option<&MuscleLine> {
+        self.muscles.iter().find(|m| m.name == name)
+    }
+}
