@@ -7,6 +7,13 @@ use crate::error::BenchmarkError;
 use crate::profile::ModelProfile;
 use crate::trial::{TrialRecord, TrialSpec};
 
+/// A `summary.json` number: `null` for `None` and for a value that is not finite.
+pub fn json_number(value: Option<f64>) -> serde_json::Value {
+    value
+        .filter(|v| v.is_finite())
+        .map_or(serde_json::Value::Null, serde_json::Value::from)
+}
+
 /// Which trials to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scope {

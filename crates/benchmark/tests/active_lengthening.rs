@@ -1,12 +1,13 @@
 //! Tests of the active-lengthening benchmark (`protocols.md` §3): the smoke run, the analyses
 //! on constructed inputs with hand-derived answers, and the independent numbers of §6.2.
 
+use benchmark::analysis::samples::nearest_sample;
 use benchmark::data::DataLocation;
 use benchmark::experiment::{Experiment, Scope};
 use benchmark::experiments::active_lengthening::ActiveLengthening;
 use benchmark::experiments::active_lengthening::analysis::{
     PhaseWindows, Trace, Window, butterworth_low_pass_2, detect_ramp_onset, filtfilt,
-    first_crossing, maximum, nearest_sample, window_rmse,
+    first_crossing, maximum, window_rmse,
 };
 use benchmark::experiments::active_lengthening::data::InjuryThresholds;
 use benchmark::experiments::active_lengthening::trials::{

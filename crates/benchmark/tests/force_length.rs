@@ -3,11 +3,12 @@
 //! its curve tables (ehtm_mat156.md Part A) and the Rack & Westbury level of protocols.md §0.5.
 
 use benchmark::BenchmarkError;
+use benchmark::analysis::samples::first_sample_after;
 use benchmark::data::DataLocation;
 use benchmark::experiment::{Experiment, ModelRuns, Scope, TrialResult};
 use benchmark::experiments::force_length::analysis::{
-    LengthBin, SampledCurve, active_point, agreement_range, binned_rmse, first_sample_after, peak,
-    residuals, rmse_against,
+    LengthBin, SampledCurve, active_point, agreement_range, binned_rmse, peak, residuals,
+    rmse_against,
 };
 use benchmark::experiments::force_length::testing_data::{self, normalise_rode_series};
 use benchmark::experiments::force_length::{ForceLength, analyse_model, trial_plan, trial_spec};

@@ -70,17 +70,23 @@ pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
     let started = Instant::now();
     let root = workspace_root();
     let data = DataLocation::locate(options.data.as_deref(), &root);
-    let impedance = Impedance::new(&data)?.with_coherence_threshold(options.coherence_threshold);
-    let all: [&dyn Experiment; 4] = [&ForceLength, &ForceVelocity, &ActiveLengthening, &impedance];
-    let chosen: Vec<&dyn Experiment> = if options.experiment == "all" {
-        all.to_vec()
+    let wanted = |name: &str| options.experiment == "all" || options.experiment == name;
+    // The impedance trials read their perturbation waveforms from the data directory: only
+    // when they are asked for.
+    let impedance = if wanted("impedance") {
+        Some(Impedance::new(&data)?.with_coherence_threshold(options.coherence_threshold))
     } else {
-        let found = all
-            .iter()
-            .find(|e| e.command_name() == options.experiment)
-            .ok_or_else(|| RunError::UnknownExperiment(options.experiment.clone()))?;
-        vec![*found]
+        None
     };
+    let others: [&dyn Experiment; 3] = [&ForceLength, &ForceVelocity, &ActiveLengthening];
+    let chosen: Vec<&dyn Experiment> = others
+        .into_iter()
+        .filter(|e| wanted(e.command_name()))
+        .chain(impedance.as_ref().map(|e| e as &dyn Experiment))
+        .collect();
+    if chosen.is_empty() {
+        return Err(RunError::UnknownExperiment(options.experiment.clone()));
+    }
     let threads = if options.threads == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     } else {

@@ -5,4 +5,5 @@ pub mod hill;
 pub mod impedance;
 pub mod interpolate;
 pub mod least_squares;
+pub mod samples;
 pub mod spectral;

@@ -96,19 +96,6 @@ pub fn window_rmse(
     })
 }
 
-/// Index of the sample of `time_s` nearest to `t` (the earlier one on a tie); `None` for an
-/// empty record.
-pub fn nearest_sample(time_s: &[f64], t: f64) -> Option<usize> {
-    let mut best: Option<(usize, f64)> = None;
-    for (i, ti) in time_s.iter().enumerate() {
-        let distance = (ti - t).abs();
-        if best.is_none_or(|(_, d)| distance < d) {
-            best = Some((i, distance));
-        }
-    }
-    best.map(|(i, _)| i)
-}
-
 /// Index and value of the largest finite value, the first one on a tie.
 pub fn maximum(values: &[f64]) -> Option<(usize, f64)> {
     values

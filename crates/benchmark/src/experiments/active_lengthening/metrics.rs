@@ -5,9 +5,10 @@ use crate::error::BenchmarkError;
 use crate::experiment::{ModelRuns, TrialResult};
 use crate::trial::TrialRecord;
 
+use crate::analysis::samples::nearest_sample;
+
 use super::analysis::{
-    Crossing, PhaseWindows, Trace, Window, detect_ramp_onset, first_crossing, maximum,
-    nearest_sample, window_rmse,
+    Crossing, PhaseWindows, Trace, Window, detect_ramp_onset, first_crossing, maximum, window_rmse,
 };
 use super::data::{ExperimentalTrace, Figure7Panel, InjuryThresholds};
 use super::trials::{LengtheningTrial, STRETCHES_MM, Speed, TrialKind};

@@ -3,16 +3,10 @@
 
 use serde_json::{Map, Value, json};
 
+use crate::experiment::json_number;
+
 use super::metrics::{InjuryMetrics, ModelMetrics};
 use super::trials::{STRETCHES_MM, Speed};
-
-/// A number, or `null` for `None` and for a value that is not finite.
-fn number(value: Option<f64>) -> Value {
-    match value {
-        Some(v) if v.is_finite() => json!(v),
-        _ => Value::Null,
-    }
-}
 
 /// `trials.<S>mm_<V>mmps`: the active 9/6/3 mm ramps.
 fn ramps(metrics: &ModelMetrics) -> Value {
@@ -24,16 +18,16 @@ fn ramps(metrics: &ModelMetrics) -> Value {
             map.insert(
                 format!("{stretch_mm:.0}mm_{}", speed.key()),
                 json!({
-                    "peak_force_n": number(m.map(|m| m.peak_force_n)),
-                    "end_of_ramp_force_n": number(m.map(|m| m.end_of_ramp_force_n)),
-                    "end_of_ramp_force_fo": number(m.map(|m| m.end_of_ramp_force_fo)),
-                    "force_before_ramp_end_n": number(m.map(|m| m.force_before_ramp_end_n)),
-                    "force_before_ramp_n": number(m.map(|m| m.force_before_ramp_n)),
-                    "final_force_n": number(m.map(|m| m.final_force_n)),
-                    "residual_force_enhancement_n": number(m.and_then(|m| m.residual_enhancement_n)),
-                    "rmse_ramp_n": number(rmse.map(|r| r.ramp_n)),
-                    "rmse_hold_n": number(rmse.map(|r| r.hold_n)),
-                    "rmse_deactivated_n": number(rmse.map(|r| r.deactivated_n)),
+                    "peak_force_n": json_number(m.map(|m| m.peak_force_n)),
+                    "end_of_ramp_force_n": json_number(m.map(|m| m.end_of_ramp_force_n)),
+                    "end_of_ramp_force_fo": json_number(m.map(|m| m.end_of_ramp_force_fo)),
+                    "force_before_ramp_end_n": json_number(m.map(|m| m.force_before_ramp_end_n)),
+                    "force_before_ramp_n": json_number(m.map(|m| m.force_before_ramp_n)),
+                    "final_force_n": json_number(m.map(|m| m.final_force_n)),
+                    "residual_force_enhancement_n": json_number(m.and_then(|m| m.residual_enhancement_n)),
+                    "rmse_ramp_n": json_number(rmse.map(|r| r.ramp_n)),
+                    "rmse_hold_n": json_number(rmse.map(|r| r.hold_n)),
+                    "rmse_deactivated_n": json_number(rmse.map(|r| r.deactivated_n)),
                 }),
             );
         }
@@ -59,21 +53,24 @@ fn injury(m: Option<&InjuryMetrics>) -> Value {
         let crossing = m.and_then(|m| m.crossings[i]);
         map.insert(
             format!("{name}_length_norm"),
-            number(crossing.map(|c| c.length_norm)),
+            json_number(crossing.map(|c| c.length_norm)),
         );
-        map.insert(format!("{name}_time_s"), number(crossing.map(|c| c.time_s)));
+        map.insert(
+            format!("{name}_time_s"),
+            json_number(crossing.map(|c| c.time_s)),
+        );
         map.insert(
             format!("{name}_force_n"),
-            number(crossing.map(|c| c.force_n)),
+            json_number(crossing.map(|c| c.force_n)),
         );
     }
     map.insert(
         "peak_force_fo".to_string(),
-        number(m.map(|m| m.peak_force_fo)),
+        json_number(m.map(|m| m.peak_force_fo)),
     );
     map.insert(
         "length_at_peak_norm".to_string(),
-        number(m.map(|m| m.length_at_peak_norm)),
+        json_number(m.map(|m| m.length_at_peak_norm)),
     );
     Value::Object(map)
 }
@@ -83,13 +80,13 @@ pub fn model_summary(metrics: &ModelMetrics) -> Value {
     json!({
         "trials": ramps(metrics),
         "passive_9mm": per_speed(&metrics.passive, |m| json!({
-            "peak_force_n": number(m.map(|m| m.peak_force_n)),
-            "final_force_n": number(m.map(|m| m.final_force_n)),
-            "rmse_ramp_n": number(m.and_then(|m| m.rmse_ramp_n)),
+            "peak_force_n": json_number(m.map(|m| m.peak_force_n)),
+            "final_force_n": json_number(m.map(|m| m.final_force_n)),
+            "rmse_ramp_n": json_number(m.and_then(|m| m.rmse_ramp_n)),
         })),
         "isometric_9mm": per_speed(&metrics.isometric, |m| json!({
-            "force_n": number(m.map(|m| m.force_n)),
-            "peak_force_n": number(m.map(|m| m.peak_force_n)),
+            "force_n": json_number(m.map(|m| m.force_n)),
+            "peak_force_n": json_number(m.map(|m| m.peak_force_n)),
         })),
         "injury_52mm": per_speed(&metrics.injury, injury),
         "injury_passive_52mm": per_speed(&metrics.injury_passive, injury),

@@ -3,6 +3,7 @@
 //! points, peaks, and the length range over which a model follows the data.
 
 use crate::analysis::interpolate::{Extrapolation, interp_linear, rms, sorted_by_x};
+use crate::analysis::samples::first_sample_after;
 use crate::trial::TrialRecord;
 
 /// Fraction of the trial duration after which the isometric force is read (§1.4 step 1).
@@ -10,24 +11,6 @@ pub const SAMPLE_FRACTION_B: f64 = 0.95;
 
 /// Fraction of the trial duration of the first marker of the time-series panels (§1.4 step 9).
 pub const SAMPLE_FRACTION_A: f64 = 0.25;
-
-/// How far past a threshold a sample time must lie to count as after it, s: sample times carry
-/// rounding noise (a sample at 1.9 s may read 1.9000000000000004), and the rule of §1.4 picks
-/// the *next* sample (1.91 s), so noise must not make the sample at the threshold qualify.
-pub const TIME_TOLERANCE_S: f64 = 1e-9;
-
-/// Index of the first sample with a time after `threshold_s` (the scripts'
-/// `find(t > threshold, 1)`, with [`TIME_TOLERANCE_S`]); `None` when no sample is that late.
-///
-/// ```
-/// use benchmark::experiments::force_length::analysis::first_sample_after;
-/// assert_eq!(first_sample_after(&[0.0, 1.9000000000000004, 1.91], 1.9), Some(2));
-/// ```
-pub fn first_sample_after(time_s: &[f64], threshold_s: f64) -> Option<usize> {
-    time_s
-        .iter()
-        .position(|&t| t > threshold_s + TIME_TOLERANCE_S)
-}
 
 /// A force-length curve sampled at increasing lengths: the passive curve of the passive ramp,
 /// `(l~(t), f(t)/f_o)`, or the ramp's force over its path length.

@@ -22,9 +22,10 @@ use crate::experiment::{EvaluationContext, Experiment, ExperimentOutcome, ModelR
 use crate::profile::{ModelProfile, ReferenceLength, Variant};
 use crate::trial::{RigidStep, Schedule, TrialRecord, TrialSpec};
 
+use crate::analysis::samples::first_sample_after;
 use analysis::{
     ActivePoint, Crossing, LengthBin, SAMPLE_FRACTION_A, SAMPLE_FRACTION_B, SampledCurve,
-    active_point, agreement_range, binned_rmse, first_sample_after, peak, residuals, rmse_against,
+    active_point, agreement_range, binned_rmse, peak, residuals, rmse_against,
 };
 use testing_data::{ForceLengthData, Source};
 

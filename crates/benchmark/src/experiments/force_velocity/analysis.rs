@@ -3,6 +3,7 @@
 
 use crate::analysis::hill::{HillCurve, HillFit, fit_hill};
 use crate::analysis::interpolate::{Extrapolation, interp_linear, rms, sorted_by_x};
+use crate::analysis::samples::{first_sample_after, first_sample_at_or_after};
 use crate::error::BenchmarkError;
 use crate::trial::TrialRecord;
 
@@ -14,10 +15,6 @@ pub const MOVING_PATH_VELOCITY_M_PER_S: f64 = 1e-6;
 /// The early passive sample of the isometric force `f_iso` of §2.6 is the first after this
 /// time, s.
 pub const EARLY_PASSIVE_AFTER_S: f64 = 0.1;
-
-/// Sample times equal to a threshold within this many seconds count as equal (the record's
-/// times are sums of rigid steps and carry rounding errors).
-const SAMPLE_TIME_TOLERANCE_S: f64 = 1e-9;
 
 /// Initial guess of `p = f(v_max/2)/f_iso` for the models' Hill fits (§2.6).
 pub const MODEL_HILL_INITIAL_RATIO: f64 = 0.2;
@@ -43,20 +40,6 @@ fn analysis_error(context: &str, message: impl Into<String>) -> BenchmarkError {
         context: context.to_string(),
         message: message.into(),
     }
-}
-
-/// The index of the first sample at or after `time_s`.
-fn first_sample_at_or_after(times: &[f64], time_s: f64) -> Option<usize> {
-    times
-        .iter()
-        .position(|t| *t >= time_s - SAMPLE_TIME_TOLERANCE_S)
-}
-
-/// The index of the first sample after `time_s`.
-fn first_sample_after(times: &[f64], time_s: f64) -> Option<usize> {
-    times
-        .iter()
-        .position(|t| *t > time_s + SAMPLE_TIME_TOLERANCE_S)
 }
 
 /// The force of sample `index` over `f_o`, an error naming `what` when there is none.

@@ -2,27 +2,21 @@
 
 use serde_json::{Map, Value, json};
 
-use super::analysis::{Fig3Metrics, ModelAnalysis, SeriesMetrics};
+use crate::experiment::json_number;
 
-/// A number, or `null` when it does not exist (no trial, no analysis band, no data) or is
-/// not finite.
-fn number(value: Option<f64>) -> Value {
-    value
-        .filter(|v| v.is_finite())
-        .map_or(Value::Null, Value::from)
-}
+use super::analysis::{Fig3Metrics, ModelAnalysis, SeriesMetrics};
 
 fn fig3_entry(metrics: &Fig3Metrics) -> Value {
     json!({
-        "vaf": number(metrics.vaf),
-        "gain_rmse_n_per_mm": number(metrics.gain_rmse_n_per_mm),
-        "phase_rmse_deg": number(metrics.phase_rmse_deg),
-        "coherence_rmse": number(metrics.coherence_rmse),
-        "lowest_coherent_hz": number(metrics.lowest_coherent_hz),
-        "highest_coherent_hz": number(metrics.highest_coherent_hz),
-        "stiffness_n_per_mm": number(metrics.stiffness_n_per_mm),
-        "damping_n_s_per_mm": number(metrics.damping_n_s_per_mm),
-        "nominal_force_n": number(metrics.nominal_force_n),
+        "vaf": json_number(metrics.vaf),
+        "gain_rmse_n_per_mm": json_number(metrics.gain_rmse_n_per_mm),
+        "phase_rmse_deg": json_number(metrics.phase_rmse_deg),
+        "coherence_rmse": json_number(metrics.coherence_rmse),
+        "lowest_coherent_hz": json_number(metrics.lowest_coherent_hz),
+        "highest_coherent_hz": json_number(metrics.highest_coherent_hz),
+        "stiffness_n_per_mm": json_number(metrics.stiffness_n_per_mm),
+        "damping_n_s_per_mm": json_number(metrics.damping_n_s_per_mm),
+        "nominal_force_n": json_number(metrics.nominal_force_n),
     })
 }
 
@@ -33,18 +27,18 @@ fn series_entry(analysis: &ModelAnalysis, metrics: &SeriesMetrics) -> Value {
         .map(|t| {
             json!({
                 "trial": t.id,
-                "nominal_force_n": number(Some(t.nominal_force_n)),
-                "stiffness_n_per_mm": number(t.stiffness_n_per_mm()),
-                "damping_n_s_per_mm": number(t.damping_n_s_per_mm()),
-                "vaf": number(t.vaf()),
+                "nominal_force_n": json_number(Some(t.nominal_force_n)),
+                "stiffness_n_per_mm": json_number(t.stiffness_n_per_mm()),
+                "damping_n_s_per_mm": json_number(t.damping_n_s_per_mm()),
+                "vaf": json_number(t.vaf()),
             })
         })
         .collect();
     json!({
-        "stiffness_rmse_n_per_mm": number(metrics.stiffness_rmse_n_per_mm),
-        "damping_rmse_n_s_per_mm": number(metrics.damping_rmse_n_s_per_mm),
-        "vaf_min": number(metrics.vaf_min),
-        "vaf_max": number(metrics.vaf_max),
+        "stiffness_rmse_n_per_mm": json_number(metrics.stiffness_rmse_n_per_mm),
+        "damping_rmse_n_s_per_mm": json_number(metrics.damping_rmse_n_s_per_mm),
+        "vaf_min": json_number(metrics.vaf_min),
+        "vaf_max": json_number(metrics.vaf_max),
         "trials": trials,
     })
 }
@@ -67,7 +61,7 @@ pub fn model_summary(analysis: &ModelAnalysis, coherence_threshold: f64) -> Valu
     );
     entry.insert(
         "coherence_threshold".to_string(),
-        number(Some(coherence_threshold)),
+        json_number(Some(coherence_threshold)),
     );
     Value::Object(entry)
 }
