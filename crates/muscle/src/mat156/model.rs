@@ -37,6 +37,7 @@ const DIAGNOSTIC_NAMES: &[&str] = &[
 ///     maximum_strain_rate_per_s: 3.0,
 ///     strain_rate_scale_factor: 1.0,
 ///     damping_n_s: 0.0,
+///     rigid_tendon_length_m: 0.0,
 ///     initial_path_length_m: 0.05,
 ///     reference_time_step_s: 1e-4,
 ///     activation_filter: ActivationFilterParams {
@@ -91,7 +92,7 @@ impl Mat156 {
             Control::Activation(a) => a,
         };
         let l_ref = p.optimal_length_along_tendon_m;
-        let stretch_ratio = input.path_length_m / l_ref;
+        let stretch_ratio = (input.path_length_m - p.rigid_tendon_length_m) / l_ref;
         let strain_rate_per_s = input.path_velocity_m_per_s / l_ref;
         let normalized_strain_rate =
             strain_rate_per_s / (p.maximum_strain_rate_per_s * p.strain_rate_scale_factor);

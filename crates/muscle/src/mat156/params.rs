@@ -17,6 +17,7 @@ use crate::params::{Bounds, ParameterFile};
 /// | `maximum_strain_rate_per_s` | SRM | strain rate of ε̇* = −1 (vceMax in lceOptAT/s) |
 /// | `strain_rate_scale_factor` | SFR | constant scale on SRM (1.0) |
 /// | `damping_n_s` | DMP × A | linear damping on ε̇ (0 in the benchmark) |
+/// | `rigid_tendon_length_m` | (truss offset) | rigid tendon in series: λ = (L − l_rt)/l_ref (0 in the benchmark) |
 /// | `active_force_length` | SVS | active multiplier vs λ |
 /// | `passive_force_length` | SSP | passive multiplier vs λ |
 /// | `force_velocity` | SVR | active multiplier vs ε̇* |
@@ -37,6 +38,10 @@ pub struct Mat156Params {
     pub strain_rate_scale_factor: f64,
     /// DMP × A, N·s: damping force per unit strain rate (0 in the benchmark).
     pub damping_n_s: f64,
+    /// Length of a rigid tendon in series with the truss, m: the fibre length along the
+    /// tendon is the path length minus this (0 in the benchmark, whose MAT_156 decks zeroed
+    /// the tendon; the tendon slack length for human muscles, `human_muscle_params.md` §3.3).
+    pub rigid_tendon_length_m: f64,
     /// Initial path length of the benchmark trials with this variant, m (rigid-tendon value).
     pub initial_path_length_m: f64,
     /// Time step of the benchmark decks, s (1e-4).
@@ -67,6 +72,7 @@ impl Mat156Params {
         let maximum_strain_rate_per_s = t.number("maximum_strain_rate_per_s", Bounds::Positive)?;
         let strain_rate_scale_factor = t.number("strain_rate_scale_factor", Bounds::Positive)?;
         let damping_n_s = t.number("damping_n_s", Bounds::NonNegative)?;
+        let rigid_tendon_length_m = t.number("rigid_tendon_length_m", Bounds::NonNegative)?;
         let initial_path_length_m = t.number("initial_path_length_m", Bounds::Positive)?;
         let reference_time_step_s =
             t.number("reference_time_step_s", Bounds::Within(1e-9, 1e-2))?;
@@ -106,6 +112,7 @@ impl Mat156Params {
             maximum_strain_rate_per_s,
             strain_rate_scale_factor,
             damping_n_s,
+            rigid_tendon_length_m,
             initial_path_length_m,
             reference_time_step_s,
             activation_filter,
