@@ -48,6 +48,25 @@ pub enum ActuatorError {
         /// Time, s.
         time_s: f64,
     },
+    /// A path point rule that cannot be used (a conditional origin or insertion, an unknown
+    /// coordinate, an unordered range).
+    #[error("muscle `{muscle}`: path point {point}: {problem}")]
+    BadPointRule {
+        /// The muscle.
+        muscle: String,
+        /// Index of the path point.
+        point: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A moving point's table that cannot be used.
+    #[error("muscle `{muscle}`: moving point table: {problem}")]
+    BadTable {
+        /// The muscle.
+        muscle: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// The rigid time step is not a whole number of the muscle's reference steps.
     #[error(
         "muscle `{muscle}`: the rigid time step {rigid_dt_s} s is not a whole multiple of the \

@@ -1,7 +1,8 @@
 //! Muscle models of the [`muscle`] crate as path actuators between Rapier bodies.
 //!
-//! * [`MusclePath`]: attachment points on rigid bodies (origin, via points, insertion); the
-//!   path's length, lengthening velocity and segment directions, in `f64`.
+//! * [`MusclePath`]: attachment points on rigid bodies (origin, via points, insertion; fixed,
+//!   conditional or moving with a [`PathCoordinate`]); the path's length, lengthening velocity
+//!   and segment directions, in `f64`.
 //! * [`MuscleActuator`]: a path, a boxed [`muscle::MuscleModel`] of any kind, and its
 //!   [`ControlSource`].
 //! * [`MuscleSet`]: the muscles of a scene, stepped in lockstep with the rigid-body solver
@@ -61,6 +62,7 @@
 mod actuator;
 mod control;
 pub mod convert;
+pub mod coordinate;
 mod error;
 pub mod path;
 #[cfg(feature = "rerun")]
@@ -72,8 +74,11 @@ pub mod waveform;
 
 pub use actuator::MuscleActuator;
 pub use control::ControlSource;
+pub use coordinate::{CoordinateKind, CoordinateTable, PathCoordinate, ZxyAngle};
 pub use error::ActuatorError;
-pub use path::{BodyMotion, MIN_SEGMENT_LENGTH_M, MusclePath, PathKinematics, PathPoint};
+pub use path::{
+    BodyMotion, MIN_SEGMENT_LENGTH_M, MusclePath, PathKinematics, PathPoint, PointRule,
+};
 pub use scene::{Scene, SceneError, SceneFile};
 pub use set::{KinematicHint, MuscleHandle, MuscleSet};
 pub use waveform::Waveform;

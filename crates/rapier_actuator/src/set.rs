@@ -22,7 +22,11 @@
 //!    different bodies pulls its two end points towards each other with that tension: `+T·u_k`
 //!    at `p_k`, `−T·u_k` at `p_{k+1}`, equal and opposite on one line, so a via point receives
 //!    the vector sum of its two segments and the muscles exert no net force or moment on the
-//!    system. The forces replace the ones the set applied at the previous step: the set adds
+//!    system. A moving point also moves in its body as its coordinate changes; the work of
+//!    that motion is applied as a generalized force `−T·∂L/∂q` on the coordinate (equal and
+//!    opposite torques on its two bodies), so the muscle's power is `−T·dL/dt` exactly. The
+//!    segments are those of the points on the path at `t` (conditional points in their
+//!    range). The forces replace the ones the set applied at the previous step: the set adds
 //!    to each body's user force and torque the difference between this step's muscle forces
 //!    and the last, so forces the user applied (which persist in Rapier until reset) are left
 //!    as they were. If you reset a body's forces yourself, call
@@ -215,8 +219,8 @@ impl MuscleSet {
             if actuator.initialized {
                 continue;
             }
-            for point in actuator.path.points() {
-                if let Some(rb) = bodies.get_mut(point.body)
+            for body in actuator.path.bodies() {
+                if let Some(rb) = bodies.get_mut(body)
                     && rb.is_dynamic()
                 {
                     rb.recompute_mass_properties_from_colliders(colliders);
@@ -381,11 +385,11 @@ fn advance_muscle(
         .evaluate(name, time_s, &mut actuator.kinematics, motion_now)?;
     let length = actuator.kinematics.length_m;
     let velocity = actuator.kinematics.velocity_m_per_s;
-    let next_known = actuator.path.points().iter().all(|p| {
+    let next_known = actuator.path.bodies().all(|body| {
         hints
             .iter()
-            .any(|(b, h)| *b == p.body && h.next_pose.is_some())
-            || bodies.get(p.body).is_some_and(|b| b.is_fixed())
+            .any(|(b, h)| *b == body && h.next_pose.is_some())
+            || bodies.get(body).is_some_and(|b| b.is_fixed())
     });
     let next_length = if next_known {
         actuator.path.evaluate(name, time_s + dt_s, scratch, |h| {
@@ -432,16 +436,45 @@ fn accumulate_loads(actuator: &MuscleActuator, loads: &mut Vec<BodyLoad>, bodies
     if tension == 0.0 {
         return;
     }
-    let points = actuator.path.points();
     let k = &actuator.kinematics;
-    for s in 0..points.len() - 1 {
-        let (a, b) = (points[s].body, points[s + 1].body);
+    for s in 0..k.directions.len() {
+        let (a, b) = (k.bodies[s], k.bodies[s + 1]);
         if a == b {
             continue;
         }
         let force = k.directions[s] * tension;
         add_load(loads, bodies, a, force, k.points_m[s]);
         add_load(loads, bodies, b, -force, k.points_m[s + 1]);
+    }
+    // Moving points: the work of their motion in their bodies, as a generalized force on
+    // their coordinate (see `PathKinematics::coordinate_length_gradients_m_per_rad`).
+    for (c, coordinate) in actuator.path.coordinates().iter().enumerate() {
+        let gradient = k.coordinate_length_gradients_m_per_rad[c];
+        if gradient == 0.0 {
+            continue;
+        }
+        let torque = k.coordinates[c].rate_covector * (-tension * gradient);
+        add_torque(loads, bodies, coordinate.child, torque);
+        add_torque(loads, bodies, coordinate.parent, -torque);
+    }
+}
+
+fn add_torque(
+    loads: &mut Vec<BodyLoad>,
+    bodies: &RigidBodySet,
+    body: RigidBodyHandle,
+    torque: DVec3,
+) {
+    if !bodies.get(body).is_some_and(|rb| rb.is_dynamic()) {
+        return;
+    }
+    match loads.iter_mut().find(|l| l.body == body) {
+        Some(load) => load.torque += torque,
+        None => loads.push(BodyLoad {
+            body,
+            force: DVec3::ZERO,
+            torque,
+        }),
     }
 }
 
