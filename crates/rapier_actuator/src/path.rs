@@ -206,7 +206,7 @@ impl MusclePath {
                             "the origin and the insertion cannot be conditional".into(),
                         ));
                     }
-                    if !(range_rad[0] <= range_rad[1]) {
+                    if range_rad.iter().any(|r| r.is_nan()) || range_rad[0] > range_rad[1] {
                         return Err(bad_rule(
                             i,
                             format!("range [{}, {}] is not ordered", range_rad[0], range_rad[1]),
