@@ -10,6 +10,8 @@
 //! * [`joint_set`]: the joint axes and ranges, including the three ranges of each ball joint
 //!   (`joints.toml`).
 //! * [`generate()`]: all three files; the `generate_human_body` binary writes them to a folder.
+//! * [`params_sheet`]: the typed muscle parameter sheet (`human_muscle_params.json`,
+//!   [`ParamsSheet::load`]): the generic human sets of EHTM, VEXAT and MAT_156.
 //!
 //! Frames follow the sheet: y up, x forward, z to the subject's right.
 //!
@@ -40,6 +42,7 @@
 pub mod generate;
 pub mod joint_set;
 pub mod muscle_set;
+pub mod params_sheet;
 pub mod scale;
 pub mod sheet;
 pub mod urdf;
@@ -47,5 +50,6 @@ pub mod urdf;
 pub use generate::{BodySize, GenerateError, GeneratedFiles, Provenance, generate};
 pub use joint_set::JointSet;
 pub use muscle_set::{MusclePoint, MuscleSet};
+pub use params_sheet::{ParamsSheet, ParamsSheetError};
 pub use scale::{ScaleError, ScaleFactors, scale};
 pub use sheet::{Sheet, SheetError};

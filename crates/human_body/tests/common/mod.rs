@@ -20,6 +20,58 @@ pub fn sheet_file() -> PathBuf {
     file
 }
 
+/// How the committed parameter files name the parameter sheet (relative to the workspace root).
+pub const PARAMS_LABEL: &str = "../shared/spec/human_body/human_muscle_params.json";
+
+/// The shared muscle parameter sheet; panics (fails the test) if it is missing.
+pub fn params_file() -> PathBuf {
+    shared_spec_file("human_muscle_params.json")
+}
+
+/// The description of the parameter sheet; panics (fails the test) if it is missing.
+pub fn params_md_file() -> PathBuf {
+    shared_spec_file("human_muscle_params.md")
+}
+
+fn shared_spec_file(name: &str) -> PathBuf {
+    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/spec/human_body")
+        .join(name);
+    assert!(
+        file.is_file(),
+        "{} is missing: these tests need ../shared beside the workspace",
+        file.display()
+    );
+    file
+}
+
+/// The parameter sheet, read by the crate.
+pub fn params() -> human_body::ParamsSheet {
+    human_body::ParamsSheet::load(&params_file()).expect("the parameter sheet reads")
+}
+
+/// The committed parameter files' folder.
+pub fn models_dir() -> PathBuf {
+    workspace_root().join("models/human")
+}
+
+/// The names of the `.toml` files in `dir`, sorted.
+pub fn toml_files_in(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| {
+            entry
+                .expect("a folder entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .filter(|name| name.ends_with(".toml"))
+        .collect();
+    names.sort();
+    names
+}
+
 /// The workspace root.
 pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
