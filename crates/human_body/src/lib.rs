@@ -12,13 +12,16 @@
 //! * [`generate()`]: all three files; the `generate_human_body` binary writes them to a folder.
 //! * [`params_sheet`]: the typed muscle parameter sheet (`human_muscle_params.json`,
 //!   [`ParamsSheet::load`]): the generic human sets of EHTM, VEXAT and MAT_156.
+//! * [`model_params`] and [`model_file`]: one parameter file per distinct muscle (left and
+//!   right share it), with `[mat156]`, `[ehtm]` and `[vexat]` tables for the `muscle` crate
+//!   ([`generate_models`], [`ScaledBody::model_files`]).
 //!
 //! Frames follow the sheet: y up, x forward, z to the subject's right.
 //!
 //! ```
 //! use std::path::Path;
 //!
-//! use human_body::{MuscleSet, Sheet, generate, scale};
+//! use human_body::{MuscleSet, ParamsSheet, Sheet, generate, generate_models, scale};
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let file = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -35,20 +38,32 @@
 //! let muscles = MuscleSet::from_toml_str(&files.muscles_toml, "muscles.toml")?;
 //! assert_eq!(muscles.muscles.len(), 70);
 //! assert!(files.body_urdf.contains("<joint name=\"knee_r\" type=\"revolute\">"));
+//!
+//! // One parameter file per distinct muscle: 35 (left and right share theirs).
+//! let params = ParamsSheet::load(&file.with_file_name("human_muscle_params.json"))?;
+//! let models = generate_models(&sheet, "human_body.json", &params, "params.json", None)?;
+//! assert_eq!(models.files.len(), 35);
+//! assert_eq!(models.files[15].0, "soleus.toml");
 //! # Ok(())
 //! # }
 //! ```
 
 pub mod generate;
 pub mod joint_set;
+pub mod model_file;
+pub mod model_params;
 pub mod muscle_set;
 pub mod params_sheet;
 pub mod scale;
 pub mod sheet;
 pub mod urdf;
 
-pub use generate::{BodySize, GenerateError, GeneratedFiles, Provenance, generate};
+pub use generate::{
+    BodySize, GenerateError, GeneratedFiles, ModelFiles, Provenance, ScaledBody, generate,
+    generate_models,
+};
 pub use joint_set::JointSet;
+pub use model_params::{HumanMuscle, ModelParamsError};
 pub use muscle_set::{MusclePoint, MuscleSet};
 pub use params_sheet::{ParamsSheet, ParamsSheetError};
 pub use scale::{ScaleError, ScaleFactors, scale};

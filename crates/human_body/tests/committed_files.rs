@@ -1,25 +1,50 @@
-//! The committed `scenes/human` files are what the generator writes now: regenerate into a
-//! temporary folder and compare the text, so the files cannot go stale.
+//! The committed `scenes/human` and `models/human` files are what the generator writes now:
+//! regenerate into temporary folders and compare the text, so the files cannot go stale.
 
 mod common;
 
 use std::process::Command;
 
-use common::{SHEET_LABEL, read_scene_file, scene_dir, sheet, sheet_file, workspace_root};
+use common::{
+    PARAMS_LABEL, SHEET_LABEL, models_dir, params_file, read_scene_file, scene_dir, sheet,
+    sheet_file, toml_files_in, workspace_root,
+};
 use human_body::generate;
 use human_body::generate::{JOINTS_FILE, MUSCLES_FILE, URDF_FILE};
 
 #[test]
 fn the_generator_binary_rewrites_the_committed_files_unchanged() {
     sheet_file();
+    params_file();
     let out = tempfile::tempdir().expect("temporary folder");
+    let models = tempfile::tempdir().expect("temporary folder");
+    // --params is left at its default, the shared sheet relative to the workspace root.
     let status = Command::new(env!("CARGO_BIN_EXE_generate_human_body"))
         .current_dir(workspace_root())
         .args(["--sheet", SHEET_LABEL, "--out"])
         .arg(out.path())
+        .arg("--models-out")
+        .arg(models.path())
         .status()
         .expect("the generator runs");
     assert!(status.success());
+    let fresh = toml_files_in(models.path());
+    assert_eq!(fresh.len(), 35, "one file per right-side muscle");
+    assert_eq!(
+        toml_files_in(&models_dir()),
+        fresh,
+        "models/human holds exactly the generated files"
+    );
+    for name in &fresh {
+        let text = std::fs::read_to_string(models.path().join(name)).expect("written");
+        let committed = std::fs::read_to_string(models_dir().join(name)).expect("committed");
+        assert!(
+            text == committed,
+            "models/human/{name} is stale: regenerate with `cargo run -p human_body --bin \
+             generate_human_body -- --sheet {SHEET_LABEL} --out scenes/human --params \
+             {PARAMS_LABEL} --models-out models/human`"
+        );
+    }
     for name in [URDF_FILE, MUSCLES_FILE, JOINTS_FILE] {
         let fresh = std::fs::read_to_string(out.path().join(name)).expect("written");
         let committed = read_scene_file(name);
@@ -47,6 +72,8 @@ fn scaling_options_are_recorded_in_the_headers() {
         .current_dir(workspace_root())
         .args(["--sheet", SHEET_LABEL, "--stature-m", "1.75", "--out"])
         .arg(out.path())
+        .arg("--models-out")
+        .arg(out.path())
         .status()
         .expect("the generator runs");
     assert!(status.success());
@@ -72,6 +99,8 @@ fn bad_arguments_fail_with_a_message() {
         .current_dir(workspace_root())
         .args(["--sheet", SHEET_LABEL, "--mass-kg", "-3", "--out"])
         .arg(out.path())
+        .arg("--models-out")
+        .arg(out.path())
         .output()
         .expect("the generator runs");
     assert!(!output.status.success());
@@ -79,6 +108,8 @@ fn bad_arguments_fail_with_a_message() {
     assert!(message.contains("body mass must be positive"), "{message}");
     let output = Command::new(env!("CARGO_BIN_EXE_generate_human_body"))
         .args(["--sheet", "/nonexistent/human_body.json", "--out"])
+        .arg(out.path())
+        .arg("--models-out")
         .arg(out.path())
         .output()
         .expect("the generator runs");

@@ -1,11 +1,12 @@
-//! A bad parameter sheet is an error that names the file and the JSON path of the field.
+//! A bad parameter sheet is an error that names the file and the JSON path of the field, and a
+//! body whose left and right muscles differ cannot share parameter files.
 
 mod common;
 
 use std::path::Path;
 
-use common::params_file;
-use human_body::{ParamsSheet, ParamsSheetError};
+use common::{params_file, sheet_file};
+use human_body::{GenerateError, ModelParamsError, ParamsSheet, ParamsSheetError, Sheet};
 
 fn params_text() -> String {
     std::fs::read_to_string(params_file()).expect("the parameter sheet reads")
@@ -118,5 +119,25 @@ fn syntax_errors_and_missing_files_are_typed() {
         error
             .to_string()
             .starts_with("/nonexistent/params.json: cannot read")
+    );
+}
+
+#[test]
+fn left_and_right_muscles_must_agree() {
+    let text = std::fs::read_to_string(sheet_file()).expect("the sheet reads");
+    let edited = replace_after(&text, "\"name\": \"soleus_l\"", "3549", "3550");
+    let sheet = Sheet::from_json_str(&edited, Path::new("edited.json")).expect("still a sheet");
+    let params = ParamsSheet::load(&params_file()).unwrap();
+    let error =
+        human_body::generate_models(&sheet, "edited.json", &params, "p.json", None).unwrap_err();
+    let GenerateError::ModelParams(ModelParamsError::Asymmetric { left, field, .. }) = &error
+    else {
+        panic!("{error}");
+    };
+    assert_eq!(left, "soleus_l");
+    assert_eq!(*field, "max_isometric_force_N");
+    assert_eq!(
+        error.to_string(),
+        "muscle soleus_l: max_isometric_force_N is 3550, but soleus_r has 3549"
     );
 }

@@ -1,22 +1,31 @@
-//! Writes `body.urdf`, `muscles.toml` and `joints.toml` of the human body from the data sheet.
+//! Writes `body.urdf`, `muscles.toml` and `joints.toml` of the human body from the data sheet,
+//! and one parameter file per distinct muscle from the parameter sheet.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
-use human_body::generate::generate_from_file;
-use human_body::{BodySize, Sheet};
+use human_body::{BodySize, ParamsSheet, ScaledBody, Sheet};
 
-/// Generate the human-body scene files from the data sheet.
+/// Generate the human-body scene files and the muscles' parameter files from the data sheets.
 #[derive(Debug, Parser)]
 #[command(name = "generate_human_body")]
 struct Arguments {
     /// The data sheet, e.g. ../shared/spec/human_body/human_body.json.
     #[arg(long)]
     sheet: PathBuf,
-    /// The folder to write into, e.g. scenes/human.
+    /// The folder to write the scene files into, e.g. scenes/human.
     #[arg(long)]
     out: PathBuf,
+    /// The muscle parameter sheet.
+    #[arg(
+        long,
+        default_value = "../shared/spec/human_body/human_muscle_params.json"
+    )]
+    params: PathBuf,
+    /// The folder to write the parameter files into (one per muscle).
+    #[arg(long, default_value = "models/human")]
+    models_out: PathBuf,
     /// Scale to this stature (m); the mass stays the sheet's unless --mass-kg is given.
     #[arg(long, allow_negative_numbers = true)]
     stature_m: Option<f64>,
@@ -26,22 +35,28 @@ struct Arguments {
 }
 
 fn run(arguments: &Arguments) -> Result<(), Box<dyn std::error::Error>> {
-    let target = if arguments.stature_m.is_some() || arguments.mass_kg.is_some() {
-        let sheet = Sheet::load(&arguments.sheet)?;
-        Some(BodySize {
-            stature_m: arguments
-                .stature_m
-                .unwrap_or(sheet.conventions.stature_as_assembled_m),
-            mass_kg: arguments.mass_kg.unwrap_or(sheet.conventions.body_mass_kg),
-        })
-    } else {
-        None
-    };
-    let files = generate_from_file(&arguments.sheet, target)?;
-    files.write_to(&arguments.out)?;
-    for (name, _) in files.files() {
+    let sheet = Sheet::load(&arguments.sheet)?;
+    let params = ParamsSheet::load(&arguments.params)?;
+    let target = (arguments.stature_m.is_some() || arguments.mass_kg.is_some()).then(|| BodySize {
+        stature_m: arguments
+            .stature_m
+            .unwrap_or(sheet.conventions.stature_as_assembled_m),
+        mass_kg: arguments.mass_kg.unwrap_or(sheet.conventions.body_mass_kg),
+    });
+    // One scaled body for both kinds of file, so that they share its architecture.
+    let body = ScaledBody::new(&sheet, &arguments.sheet.display().to_string(), target)?;
+    let scene = body.scene_files()?;
+    let models = body.model_files(&params, &arguments.params.display().to_string())?;
+    scene.write_to(&arguments.out)?;
+    for (name, _) in scene.files() {
         println!("wrote {}", arguments.out.join(name).display());
     }
+    models.write_to(&arguments.models_out)?;
+    println!(
+        "wrote {} parameter files into {}",
+        models.files.len(),
+        arguments.models_out.display()
+    );
     Ok(())
 }
 
