@@ -1,0 +1,47 @@
+//! Human-body scenes driven by the muscle models: frontal sled tests at 2.5 g and 5 g and falls
+//! from standing, with the muscles off, relaxed, braced or reflexive.
+//!
+//! * [`scene_file`]: the scene files of `scenes/human/` ([`HumanSceneFile`]).
+//! * [`body`]: the 14-segment body of `scenes/human/body.urdf` as one Rapier multibody with
+//!   spherical and revolute joints limited to the ranges of `joints.toml`, posed.
+//! * [`muscles`]: the 70 muscles of `muscles.toml` as `rapier_actuator` path actuators, every
+//!   one with the same model ([`muscle::ModelKind`]) and its parameter file of `models/human/`.
+//! * [`control`]: the control modes ([`ControlMode`]) and their one activation law.
+//! * [`sled`], [`band`], [`fall`]: the sled with its pulse, seat and belts; the floor and the
+//!   perturbation of a fall.
+//! * [`run`]: one scene × model × control, stepped ([`HumanRun`]) and measured
+//!   ([`metrics`]).
+//!
+//! ```no_run
+//! use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunSpec};
+//! use muscle::ModelKind;
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let file = HumanSceneFile::load("scenes/human/sled_2g5.toml")?;
+//! let spec = RunSpec {
+//!     model: ModelKind::Vexat,
+//!     control: ControlMode::Braced,
+//!     settings: ControlSettings::default(),
+//! };
+//! let result = HumanRun::build(file, spec)?.run_to_end()?;
+//! println!("{:?}", result.metrics);
+//! # Ok(())
+//! # }
+//! ```
+
+pub mod band;
+pub mod batch;
+pub mod body;
+pub mod control;
+mod error;
+pub mod fall;
+pub mod metrics;
+pub mod muscles;
+pub mod run;
+pub mod scene_file;
+pub mod sled;
+
+pub use control::{ControlMode, ControlSettings};
+pub use error::HumanSceneError;
+pub use run::{HumanRun, RunResult, RunSpec};
+pub use scene_file::HumanSceneFile;

@@ -1,0 +1,249 @@
+//! The 70 muscles of `muscles.toml` as path actuators on the body: fixed, conditional and
+//! moving points, each muscle's model built from its parameter file
+//! (`models/human/<name without _r/_l>.toml`).
+
+use std::path::{Path, PathBuf};
+
+use human_body::{MusclePoint, MuscleSet as MuscleSetFile};
+use muscle::{Control, ModelKind, ModelOptions, build_model};
+use rapier_actuator::{
+    ControlSource, CoordinateKind, CoordinateTable, MuscleActuator, MuscleHandle, MusclePath,
+    MuscleSet, PathCoordinate, PathPoint, PointRule, ZxyAngle,
+};
+use rapier3d::math::glamx::glam::{DQuat, DVec3};
+use rapier3d::prelude::PhysicsWorld;
+
+use crate::body::{Body, BodyJointKind};
+use crate::error::HumanSceneError;
+
+/// The functional region of a muscle, for the braced control levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Region {
+    /// Neck muscles (sternocleidomastoid, scalenes, longus, trapezius, splenius, ...).
+    Neck,
+    /// Trunk muscles (erector spinae, obliques).
+    Trunk,
+    /// Arm and leg muscles.
+    Limb,
+}
+
+impl Region {
+    /// The region of a muscle group of the sheet (`neck_*`, `trunk_*`, anything else).
+    pub fn of_group(group: &str) -> Self {
+        if group.starts_with("neck_") {
+            Self::Neck
+        } else if group.starts_with("trunk_") {
+            Self::Trunk
+        } else {
+            Self::Limb
+        }
+    }
+}
+
+/// One muscle of the body: its handle in the set and what the controllers need to know.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyMuscle {
+    /// The name with its side suffix (`soleus_r`).
+    pub name: String,
+    /// The sheet's functional group.
+    pub group: String,
+    /// Its region.
+    pub region: Region,
+    /// Optimal fibre length, m.
+    pub optimal_fiber_length_m: f64,
+    /// The parameter file.
+    pub parameters: PathBuf,
+    /// Its handle.
+    pub handle: MuscleHandle,
+}
+
+/// The parameter file of a muscle: `<models>/<name without its _r or _l suffix>.toml`.
+pub fn parameter_file(models: &Path, muscle: &str) -> PathBuf {
+    let base = muscle
+        .strip_suffix("_r")
+        .or_else(|| muscle.strip_suffix("_l"))
+        .unwrap_or(muscle);
+    models.join(format!("{base}.toml"))
+}
+
+/// Reads `muscles.toml`.
+pub fn read_muscle_set(file: &Path) -> Result<MuscleSetFile, HumanSceneError> {
+    let text = std::fs::read_to_string(file).map_err(|e| HumanSceneError::Io {
+        file: file.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    MuscleSetFile::from_toml_str(&text, &file.display().to_string()).map_err(|e| {
+        HumanSceneError::Field {
+            file: file.to_path_buf(),
+            field: String::new(),
+            message: e.to_string(),
+        }
+    })
+}
+
+/// Builds every muscle of `set` as a `model` actuator on `body` (zero activation), inserted
+/// into `muscles`. `file` names `muscles.toml` in errors.
+pub fn build_muscles(
+    set: &MuscleSetFile,
+    file: &Path,
+    models: &Path,
+    model: ModelKind,
+    body: &Body,
+    world: &PhysicsWorld,
+    muscles: &mut MuscleSet,
+) -> Result<Vec<BodyMuscle>, HumanSceneError> {
+    let body_error = |message: String| HumanSceneError::Body {
+        file: file.to_path_buf(),
+        message,
+    };
+    // Every coordinate the points use, as a path coordinate read from the joint's bodies.
+    let mut coordinates = Vec::new();
+    for c in &set.coordinates {
+        let joint = body.joint(&c.joint).ok_or_else(|| {
+            body_error(format!(
+                "coordinate `{}`: the body has no joint `{}`",
+                c.name, c.joint
+            ))
+        })?;
+        let kind = match &joint.kind {
+            BodyJointKind::Hinge { axis } => CoordinateKind::Hinge { axis: *axis },
+            BodyJointKind::Ball { signs } if signs[0] > 0.0 => CoordinateKind::BallZxy(ZxyAngle::Z),
+            BodyJointKind::Ball { .. } => {
+                return Err(body_error(format!(
+                    "coordinate `{}`: the first rotation of `{}` is about −z",
+                    c.name, c.joint
+                )));
+            }
+        };
+        coordinates.push(PathCoordinate {
+            name: c.name.clone(),
+            parent: joint.parent_body,
+            child: joint.child_body,
+            parent_frame: DQuat::IDENTITY,
+            child_frame: DQuat::IDENTITY,
+            kind,
+        });
+    }
+    let options = ModelOptions::default();
+    let mut built = Vec::with_capacity(set.muscles.len());
+    for line in &set.muscles {
+        let mut points = Vec::new();
+        let mut rules = Vec::new();
+        let mut used: Vec<String> = Vec::new();
+        let mut index_of = |name: &str| -> Result<usize, HumanSceneError> {
+            if !set.coordinates.iter().any(|c| c.name == name) {
+                return Err(body_error(format!(
+                    "muscle `{}`: unknown coordinate `{name}`",
+                    line.name
+                )));
+            }
+            Ok(match used.iter().position(|u| u == name) {
+                Some(i) => i,
+                None => {
+                    used.push(name.to_string());
+                    used.len() - 1
+                }
+            })
+        };
+        for point in &line.points {
+            let link = body.link(point.link()).ok_or_else(|| {
+                body_error(format!(
+                    "muscle `{}`: the URDF has no link `{}`",
+                    line.name,
+                    point.link()
+                ))
+            })?;
+            let (local, rule) = match point {
+                MusclePoint::Fixed { position_m, .. } => (*position_m, PointRule::Fixed),
+                MusclePoint::Conditional {
+                    position_m,
+                    coordinate,
+                    range_rad,
+                    ..
+                } => (
+                    *position_m,
+                    PointRule::Conditional {
+                        coordinate: index_of(coordinate)?,
+                        range_rad: *range_rad,
+                    },
+                ),
+                MusclePoint::Moving {
+                    position_m,
+                    coordinate,
+                    x,
+                    y,
+                    z,
+                    ..
+                } => {
+                    let table = |t: &human_body::muscle_set::PointTable| {
+                        CoordinateTable::new(
+                            &line.name,
+                            t.coordinate_rad.clone(),
+                            t.position_m.clone(),
+                        )
+                    };
+                    let tables = [table(x), table(y), table(z)];
+                    let [x, y, z] = tables;
+                    let actuator_error = |source| HumanSceneError::Body {
+                        file: file.to_path_buf(),
+                        message: format!("{source}"),
+                    };
+                    (
+                        *position_m,
+                        PointRule::Moving {
+                            coordinate: index_of(coordinate)?,
+                            tables: Box::new([
+                                x.map_err(actuator_error)?,
+                                y.map_err(actuator_error)?,
+                                z.map_err(actuator_error)?,
+                            ]),
+                        },
+                    )
+                }
+            };
+            points.push(PathPoint {
+                body: link,
+                local_m: DVec3::from_array(local),
+            });
+            rules.push(rule);
+        }
+        let path_coordinates = used
+            .iter()
+            .map(|name| {
+                let i = set
+                    .coordinates
+                    .iter()
+                    .position(|c| &c.name == name)
+                    .unwrap_or_default();
+                coordinates[i].clone()
+            })
+            .collect();
+        let path =
+            MusclePath::with_rules(&line.name, points, rules, path_coordinates, &world.bodies)
+                .map_err(|e| body_error(e.to_string()))?;
+        let parameters = parameter_file(models, &line.name);
+        let model_error = |message: String| HumanSceneError::Model {
+            file: parameters.clone(),
+            muscle: line.name.clone(),
+            message,
+        };
+        let file = muscle::params::ParameterFile::load(&parameters)
+            .map_err(|e| model_error(e.to_string()))?;
+        let boxed = build_model(model, &file, &options).map_err(|e| model_error(e.to_string()))?;
+        let handle = muscles.insert(MuscleActuator::new(
+            line.name.clone(),
+            path,
+            boxed,
+            ControlSource::Constant(Control::Activation(0.0)),
+        ));
+        built.push(BodyMuscle {
+            name: line.name.clone(),
+            group: line.group.clone(),
+            region: Region::of_group(&line.group),
+            optimal_fiber_length_m: line.optimal_fiber_length_m,
+            parameters,
+            handle,
+        });
+    }
+    Ok(built)
+}
