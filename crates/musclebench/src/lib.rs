@@ -4,7 +4,8 @@
 //!   (`musclebench simulate`);
 //! * [`input`]: reading and validating such a history from CSV;
 //! * [`scene`]: a scene file run headless, its probes written as CSV (`musclebench scene`);
-//! * [`run`]: the benchmark of the study (`musclebench run`).
+//! * [`run`]: the benchmark of the study (`musclebench run`);
+//! * [`human`]: the human-body sled and fall scenes (`musclebench human`).
 //!
 //! ```no_run
 //! use musclebench::simulate::{SimulateOptions, simulate};
@@ -22,6 +23,7 @@
 //! # Ok::<(), musclebench::simulate::SimulateError>(())
 //! ```
 
+pub mod human;
 pub mod input;
 pub mod run;
 pub mod scene;

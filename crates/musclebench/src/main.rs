@@ -21,6 +21,47 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the human-body scenes (frontal sled at 2.5 g and 5 g, sideways and backward falls)
+    /// for every model and control mode: summary.json, report.md, plots, one CSV per run.
+    Human {
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// The models, comma separated.
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            default_value = "mat156,ehtm,vexat"
+        )]
+        models: Vec<Model>,
+        /// The control modes, comma separated (off, relaxed, braced, reflex).
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "off,relaxed,braced,reflex"
+        )]
+        controls: Vec<String>,
+        /// The scenes of scenes/human/, comma separated.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "sled_2g5,sled_5g,fall_sideways,fall_backward"
+        )]
+        scenes: Vec<String>,
+        /// Reflex latency, s.
+        #[arg(long, default_value_t = human_scene::ControlSettings::default().reflex_latency_s)]
+        reflex_latency_s: f64,
+        /// Reflex threshold, optimal fibre lengths per second.
+        #[arg(long, default_value_t = human_scene::ControlSettings::default().reflex_threshold_lo_per_s)]
+        reflex_threshold: f64,
+        /// Worker threads [default: one per core].
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Run the benchmark of the study: every trial of an experiment (or of all four) for each
     /// model on the one-muscle rig, the paper's analyses, summary.json, report.md, figures.
     Run {
@@ -138,6 +179,53 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
+        Command::Human {
+            out,
+            models,
+            controls,
+            scenes,
+            reflex_latency_s,
+            reflex_threshold,
+            threads,
+            quiet,
+        } => {
+            let mut modes = Vec::new();
+            for c in &controls {
+                modes.push(human_scene::ControlMode::from_name(c).ok_or_else(|| {
+                    format!("unknown control mode `{c}` (off, relaxed, braced, reflex)")
+                })?);
+            }
+            let settings = human_scene::ControlSettings {
+                reflex_latency_s,
+                reflex_threshold_lo_per_s: reflex_threshold,
+                ..Default::default()
+            };
+            let report = musclebench::human::run_human(&musclebench::human::HumanOptions {
+                out: out.clone(),
+                scenes,
+                models: models.into_iter().map(model_kind).collect(),
+                controls: modes,
+                settings,
+                threads,
+                progress_bar: !quiet,
+            })?;
+            for f in &report.failed {
+                eprintln!(
+                    "run failed: {} {} {}: {}",
+                    f.scene, f.model, f.control, f.message
+                );
+            }
+            println!(
+                "{} runs ({} failed) in {:.1} s; wrote {}/summary.json, {}/report.md and {} other files",
+                report.results.len() + report.failed.len(),
+                report.failed.len(),
+                report.wall_time_s,
+                out.display(),
+                out.display(),
+                report.files.len().saturating_sub(2)
+            );
+            Ok(())
+        }
         Command::Run {
             experiment,
             out,

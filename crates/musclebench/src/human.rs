@@ -1,0 +1,772 @@
+//! `musclebench human`: every human scene for every model and control mode, in parallel, with
+//! `summary.json`, `report.md`, PNG plots and one CSV of time series per run.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use benchmark::figure::{Color, Figure, Panel, Series, SeriesStyle, model_color};
+use human_scene::batch::{PlannedRun, run_all};
+use human_scene::metrics::{FallMetrics, Metrics, Peak, SledMetrics};
+use human_scene::{ControlMode, ControlSettings, RunResult, RunSpec};
+use muscle::ModelKind;
+use serde_json::{Map, Value, json};
+
+/// The four scenes of `scenes/human/`, in report order.
+pub const HUMAN_SCENES: [&str; 4] = ["sled_2g5", "sled_5g", "fall_sideways", "fall_backward"];
+
+/// What `musclebench human` runs.
+#[derive(Debug, Clone)]
+pub struct HumanOptions {
+    /// Output directory.
+    pub out: PathBuf,
+    /// The scenes (names in `scenes/human/`).
+    pub scenes: Vec<String>,
+    /// The models.
+    pub models: Vec<ModelKind>,
+    /// The control modes.
+    pub controls: Vec<ControlMode>,
+    /// Control levels and reflex constants.
+    pub settings: ControlSettings,
+    /// Worker threads (0: one per core).
+    pub threads: usize,
+    /// Show a progress bar.
+    pub progress_bar: bool,
+}
+
+/// Why `musclebench human` failed.
+#[derive(Debug, thiserror::Error)]
+pub enum HumanError {
+    /// A run failed.
+    #[error(transparent)]
+    Scene(#[from] human_scene::HumanSceneError),
+    /// An output file cannot be written.
+    #[error("{file}: {message}")]
+    Output {
+        /// The file.
+        file: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// An unknown scene name.
+    #[error("unknown human scene `{0}` (known: sled_2g5, sled_5g, fall_sideways, fall_backward)")]
+    UnknownScene(String),
+}
+
+/// A run that failed: which, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FailedRun {
+    /// The scene.
+    pub scene: String,
+    /// The model.
+    pub model: ModelKind,
+    /// The control mode.
+    pub control: ControlMode,
+    /// The error.
+    pub message: String,
+}
+
+/// What a finished `musclebench human` produced.
+#[derive(Debug)]
+pub struct HumanReport {
+    /// The runs that finished, in plan order (scene, model, control).
+    pub results: Vec<RunResult>,
+    /// The runs that failed.
+    pub failed: Vec<FailedRun>,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+    /// Wall time, s.
+    pub wall_time_s: f64,
+}
+
+/// Runs every scene × model × control and writes the outputs.
+pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
+    let started = std::time::Instant::now();
+    let root = benchmark::trial::workspace_root();
+    let mut plan = Vec::new();
+    for scene in &options.scenes {
+        if !HUMAN_SCENES.contains(&scene.as_str()) {
+            return Err(HumanError::UnknownScene(scene.clone()));
+        }
+        for &model in &options.models {
+            for &control in &options.controls {
+                plan.push(PlannedRun {
+                    scene: root.join("scenes/human").join(format!("{scene}.toml")),
+                    spec: RunSpec {
+                        model,
+                        control,
+                        settings: options.settings,
+                    },
+                });
+            }
+        }
+    }
+    let threads = if options.threads == 0 {
+        std::thread::available_parallelism().map_or(1, usize::from)
+    } else {
+        options.threads
+    };
+    let bar = options.progress_bar.then(|| {
+        let bar = indicatif::ProgressBar::new(plan.len() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} runs ({eta} left)",
+            )
+            .expect("a valid template"),
+        );
+        bar
+    });
+    let progress = |done: usize, _total: usize| {
+        if let Some(bar) = &bar {
+            bar.set_position(done as u64);
+        }
+    };
+    let outcomes = run_all(&plan, threads, &progress);
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let mut results = Vec::new();
+    let mut failed = Vec::new();
+    for (planned, outcome) in plan.iter().zip(outcomes) {
+        match outcome {
+            Ok(r) => results.push(r),
+            Err(e) => failed.push(FailedRun {
+                scene: planned
+                    .scene
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+                model: planned.spec.model,
+                control: planned.spec.control,
+                message: e.to_string(),
+            }),
+        }
+    }
+    let mut files = Vec::new();
+    for r in &results {
+        let file = options.out.join("human").join(&r.scene).join(format!(
+            "{}_{}.csv",
+            r.model.name(),
+            r.control.name()
+        ));
+        write(&file, &series_csv(r))?;
+        files.push(file);
+    }
+    let summary = summary_json(&results, &failed, &options.settings);
+    let file = options.out.join("summary.json");
+    write(
+        &file,
+        &serde_json::to_string_pretty(&summary).unwrap_or_default(),
+    )?;
+    files.push(file);
+    for (name, figure) in figures(&results) {
+        let file = options.out.join(format!("{name}.png"));
+        figure.save_png(&file).map_err(|e| HumanError::Output {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        files.push(file);
+    }
+    let file = options.out.join("report.md");
+    write(&file, &report(&results, &failed, &options.settings))?;
+    files.push(file);
+    Ok(HumanReport {
+        results,
+        failed,
+        files,
+        wall_time_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+fn write(file: &Path, text: &str) -> Result<(), HumanError> {
+    let error = |e: std::io::Error| HumanError::Output {
+        file: file.to_path_buf(),
+        message: e.to_string(),
+    };
+    if let Some(dir) = file.parent() {
+        std::fs::create_dir_all(dir).map_err(error)?;
+    }
+    std::fs::write(file, text).map_err(error)
+}
+
+/// The time series of a run as CSV.
+fn series_csv(r: &RunResult) -> String {
+    let s = &r.series;
+    let sled = matches!(r.metrics, Metrics::Sled(_));
+    let mut out = String::new();
+    if sled {
+        out.push_str("time_s,head_excursion_m,t1_excursion_m,pelvis_excursion_m,head_pitch_deg,neck_force_n,neck_moment_n_m\n");
+        for i in 0..s.time_s.len() {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{},{}",
+                s.time_s[i],
+                s.head_excursion_m[i],
+                s.t1_excursion_m[i],
+                s.pelvis_excursion_m[i],
+                s.head_pitch_deg[i],
+                s.neck_force_n.get(i).copied().unwrap_or(f64::NAN),
+                s.neck_moment_n_m.get(i).copied().unwrap_or(f64::NAN)
+            );
+        }
+    } else {
+        out.push_str("time_s,pelvis_height_m,head_height_m,hip_contact_force_n\n");
+        for i in 0..s.time_s.len() {
+            let _ = writeln!(
+                out,
+                "{},{},{},{}",
+                s.time_s[i], s.pelvis_height_m[i], s.head_height_m[i], s.hip_contact_force_n[i]
+            );
+        }
+    }
+    out
+}
+
+fn number(v: f64) -> Value {
+    benchmark::experiment::json_number(Some(v))
+}
+
+fn option(v: Option<f64>) -> Value {
+    v.map_or(Value::Null, number)
+}
+
+fn peak(map: &mut Map<String, Value>, name: &str, unit: &str, p: &Peak) {
+    map.insert(format!("{name}_{unit}"), number(p.value));
+    map.insert(format!("{name}_time_s"), number(p.time_s));
+}
+
+fn sled_json(m: &SledMetrics) -> Map<String, Value> {
+    let mut map = Map::new();
+    peak(&mut map, "head_excursion", "m", &m.head_excursion_m);
+    peak(&mut map, "t1_excursion", "m", &m.t1_excursion_m);
+    peak(&mut map, "pelvis_excursion", "m", &m.pelvis_excursion_m);
+    peak(&mut map, "head_pitch", "deg", &m.head_pitch_deg);
+    peak(&mut map, "neck_force", "n", &m.neck_force_n);
+    peak(&mut map, "neck_moment", "n_m", &m.neck_moment_n_m);
+    map.insert("pre_pulse_drift_m".into(), number(m.pre_pulse_drift_m));
+    for (band, p) in &m.belt_tension_n {
+        peak(&mut map, &format!("{band}_belt_tension"), "n", p);
+    }
+    map
+}
+
+fn fall_json(m: &FallMetrics) -> Map<String, Value> {
+    let mut map = Map::new();
+    map.insert(
+        "pelvis_impact_velocity_m_per_s".into(),
+        option(m.pelvis_impact_velocity_m_per_s),
+    );
+    map.insert(
+        "head_impact_velocity_m_per_s".into(),
+        option(m.head_impact_velocity_m_per_s),
+    );
+    map.insert(
+        "hand_impact_velocity_m_per_s".into(),
+        option(m.hand_impact_velocity_m_per_s),
+    );
+    map.insert(
+        "time_to_pelvis_contact_s".into(),
+        option(m.time_to_pelvis_contact_s),
+    );
+    map.insert(
+        "time_to_hand_contact_s".into(),
+        option(m.time_to_hand_contact_s),
+    );
+    map.insert(
+        "hip_contact_force_n".into(),
+        option(m.hip_contact_force_n.map(|p| p.value)),
+    );
+    map.insert(
+        "hip_contact_force_time_s".into(),
+        option(m.hip_contact_force_n.map(|p| p.time_s)),
+    );
+    map
+}
+
+/// `summary.json`: `human.<scene>.<model>.<control>.{...}` (`{"failed": message}` for a run
+/// that failed), plus the control settings.
+pub fn summary_json(
+    results: &[RunResult],
+    failed: &[FailedRun],
+    settings: &ControlSettings,
+) -> Value {
+    let mut human = Map::new();
+    let mut insert =
+        |scene: &str, model: ModelKind, control: ControlMode, map: Map<String, Value>| {
+            let scene = human
+                .entry(scene.to_string())
+                .or_insert_with(|| Value::Object(Map::new()));
+            if let Value::Object(scene) = scene {
+                let model = scene
+                    .entry(model.name().to_string())
+                    .or_insert_with(|| Value::Object(Map::new()));
+                if let Value::Object(model) = model {
+                    model.insert(control.name().to_string(), Value::Object(map));
+                }
+            }
+        };
+    for f in failed {
+        let mut map = Map::new();
+        map.insert("failed".into(), Value::String(f.message.clone()));
+        insert(&f.scene, f.model, f.control, map);
+    }
+    for r in results {
+        let mut map = match &r.metrics {
+            Metrics::Sled(m) => sled_json(m),
+            Metrics::Fall(m) => fall_json(m),
+        };
+        map.insert(
+            "worst_range_violation_rad".into(),
+            number(r.worst_range_violation.0),
+        );
+        map.insert(
+            "worst_range_violation_joint".into(),
+            Value::String(r.worst_range_violation.1.clone()),
+        );
+        map.insert("neck_reflex_onset_s".into(), option(r.neck_reflex_onset_s));
+        insert(&r.scene, r.model, r.control, map);
+    }
+    json!({
+        "human": human,
+        "control_settings": serde_json::to_value(settings).unwrap_or(Value::Null),
+    })
+}
+
+fn control_color(control: ControlMode) -> Color {
+    match control {
+        ControlMode::Off => Color {
+            r: 120,
+            g: 120,
+            b: 120,
+        },
+        ControlMode::Relaxed => Color {
+            r: 31,
+            g: 119,
+            b: 180,
+        },
+        ControlMode::Braced => Color {
+            r: 214,
+            g: 39,
+            b: 40,
+        },
+        ControlMode::Reflex => Color {
+            r: 44,
+            g: 160,
+            b: 44,
+        },
+    }
+}
+
+/// The plots: head excursion against time per sled scene (a panel per model, a line per
+/// control mode), and the fall impact velocities (a panel per fall scene).
+fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
+    let mut figures = Vec::new();
+    let mut scenes: Vec<&str> = Vec::new();
+    for r in results {
+        if !scenes.contains(&r.scene.as_str()) {
+            scenes.push(&r.scene);
+        }
+    }
+    let mut models: Vec<ModelKind> = Vec::new();
+    for r in results {
+        if !models.contains(&r.model) {
+            models.push(r.model);
+        }
+    }
+    for scene in scenes.iter().filter(|s| s.starts_with("sled")) {
+        let panels = models
+            .iter()
+            .map(|&model| {
+                let mut panel = Panel::new(
+                    model.name().to_uppercase(),
+                    "time (s)",
+                    "head CoM forward excursion (m)",
+                );
+                for r in results
+                    .iter()
+                    .filter(|r| r.scene == *scene && r.model == model)
+                {
+                    let points = r
+                        .series
+                        .time_s
+                        .iter()
+                        .zip(&r.series.head_excursion_m)
+                        .map(|(t, x)| (*t, *x))
+                        .collect();
+                    panel.series.push(Series::new(
+                        r.control.name(),
+                        points,
+                        SeriesStyle::Line,
+                        control_color(r.control),
+                    ));
+                }
+                panel
+            })
+            .collect();
+        figures.push((
+            format!("{scene}_head_excursion"),
+            Figure::new(
+                format!("{scene}: head excursion relative to the sled"),
+                models.len().max(1),
+                panels,
+            ),
+        ));
+    }
+    let falls: Vec<&&str> = scenes.iter().filter(|s| s.starts_with("fall")).collect();
+    if !falls.is_empty() {
+        let mut panels = Vec::new();
+        for scene in falls {
+            for (what, pick) in [("pelvis", 0usize), ("head", 1), ("hand", 2)] {
+                let mut panel = Panel::new(
+                    format!("{scene}: {what}"),
+                    "control (0 off, 1 relaxed, 2 braced, 3 reflex)",
+                    "vertical impact velocity (m/s)",
+                );
+                for &model in &models {
+                    let points = results
+                        .iter()
+                        .filter(|r| r.scene == **scene && r.model == model)
+                        .filter_map(|r| {
+                            let Metrics::Fall(m) = &r.metrics else {
+                                return None;
+                            };
+                            let v = [
+                                m.pelvis_impact_velocity_m_per_s,
+                                m.head_impact_velocity_m_per_s,
+                                m.hand_impact_velocity_m_per_s,
+                            ][pick]?;
+                            let x = ControlMode::ALL.iter().position(|c| *c == r.control)?;
+                            Some((x as f64, -v))
+                        })
+                        .collect();
+                    panel.series.push(Series::new(
+                        model.name(),
+                        points,
+                        SeriesStyle::LineWithMarkers,
+                        model_color(model.name()).unwrap_or(Color { r: 0, g: 0, b: 0 }),
+                    ));
+                }
+                panel.x_range = Some((-0.5, 3.5));
+                panels.push(panel);
+            }
+        }
+        figures.push((
+            "fall_impact_velocities".to_string(),
+            Figure::new("Falls: downward velocity at first contact", 3, panels),
+        ));
+    }
+    figures
+}
+
+fn find<'a>(
+    results: &'a [RunResult],
+    scene: &str,
+    model: ModelKind,
+    control: ControlMode,
+) -> Option<&'a RunResult> {
+    results
+        .iter()
+        .find(|r| r.scene == scene && r.model == model && r.control == control)
+}
+
+fn sled_of(r: Option<&RunResult>) -> Option<&SledMetrics> {
+    match r.map(|r| &r.metrics) {
+        Some(Metrics::Sled(m)) => Some(m),
+        _ => None,
+    }
+}
+
+fn fmt(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
+    } else {
+        "–".to_string()
+    }
+}
+
+fn fmt_option(v: Option<f64>, digits: usize) -> String {
+    v.map_or("–".to_string(), |v| fmt(v, digits))
+}
+
+/// One volunteer finding checked on the runs: the statement, whether it holds, and the numbers.
+struct Finding {
+    statement: String,
+    holds: Option<bool>,
+    numbers: String,
+}
+
+/// The volunteer findings of the sheet's §8 on one model's sled runs.
+fn sled_findings(results: &[RunResult], model: ModelKind) -> Vec<Finding> {
+    let get = |scene: &str, control: ControlMode| sled_of(find(results, scene, model, control));
+    let mut findings = Vec::new();
+    type Pick = fn(&SledMetrics) -> f64;
+    let regions: [(&str, Pick); 3] = [
+        ("head CoM", |m| m.head_excursion_m.value),
+        ("T1", |m| m.t1_excursion_m.value),
+        ("pelvis", |m| m.pelvis_excursion_m.value),
+    ];
+    for (region, pick) in regions {
+        for control in [ControlMode::Relaxed, ControlMode::Braced] {
+            if let (Some(low), Some(high)) = (get("sled_2g5", control), get("sled_5g", control)) {
+                findings.push(Finding {
+                    statement: format!(
+                        "§8.1 severity: {region} excursion larger at 5 g than at 2.5 g ({control})"
+                    ),
+                    holds: Some(pick(high) > pick(low)),
+                    numbers: format!("{} m vs {} m", fmt(pick(high), 3), fmt(pick(low), 3)),
+                });
+            }
+        }
+        for scene in ["sled_2g5", "sled_5g"] {
+            if let (Some(relaxed), Some(braced)) = (
+                get(scene, ControlMode::Relaxed),
+                get(scene, ControlMode::Braced),
+            ) {
+                findings.push(Finding {
+                    statement: format!("§8.2 bracing: braced < relaxed, {region}, {scene}"),
+                    holds: Some(pick(braced) < pick(relaxed)),
+                    numbers: format!("{} m vs {} m", fmt(pick(braced), 3), fmt(pick(relaxed), 3)),
+                });
+            }
+        }
+    }
+    let reduction = |scene: &str| {
+        let (r, b) = (
+            get(scene, ControlMode::Relaxed)?,
+            get(scene, ControlMode::Braced)?,
+        );
+        Some((r.head_excursion_m.value - b.head_excursion_m.value) / r.head_excursion_m.value)
+    };
+    if let (Some(low), Some(high)) = (reduction("sled_2g5"), reduction("sled_5g")) {
+        findings.push(Finding {
+            statement:
+                "§8.2 the relative reduction by bracing (head) is smaller at 5 g than at 2.5 g"
+                    .into(),
+            holds: Some(high < low),
+            numbers: format!("{:.1} % vs {:.1} %", 100.0 * high, 100.0 * low),
+        });
+    }
+    for scene in ["sled_2g5", "sled_5g"] {
+        if let (Some(off), Some(braced)) = (
+            get(scene, ControlMode::Off),
+            get(scene, ControlMode::Braced),
+        ) {
+            findings.push(Finding {
+                statement: format!("§8.3 muscle-off travels further than braced (head), {scene}"),
+                holds: Some(off.head_excursion_m.value > braced.head_excursion_m.value),
+                numbers: format!(
+                    "{} m vs {} m",
+                    fmt(off.head_excursion_m.value, 3),
+                    fmt(braced.head_excursion_m.value, 3)
+                ),
+            });
+        }
+    }
+    if let (Some(relaxed), Some(braced)) = (
+        get("sled_5g", ControlMode::Relaxed),
+        get("sled_5g", ControlMode::Braced),
+    ) {
+        let ratio = braced.neck_force_n.value / relaxed.neck_force_n.value;
+        findings.push(Finding {
+            statement: "§8.4 bracing leaves the peak upper-neck force about unchanged (within ±20 %) and shifts its time, 5 g".into(),
+            holds: Some((ratio - 1.0).abs() <= 0.2 && braced.neck_force_n.time_s != relaxed.neck_force_n.time_s),
+            numbers: format!(
+                "braced {} N at {} s, relaxed {} N at {} s",
+                fmt(braced.neck_force_n.value, 0),
+                fmt(braced.neck_force_n.time_s, 3),
+                fmt(relaxed.neck_force_n.value, 0),
+                fmt(relaxed.neck_force_n.time_s, 3)
+            ),
+        });
+    }
+    if let (Some(off), Some(relaxed), Some(braced)) = (
+        get("sled_5g", ControlMode::Off),
+        get("sled_5g", ControlMode::Relaxed),
+        get("sled_5g", ControlMode::Braced),
+    ) {
+        let cut = |m: &SledMetrics| {
+            100.0 * (off.head_excursion_m.value - m.head_excursion_m.value)
+                / off.head_excursion_m.value
+        };
+        findings.push(Finding {
+            statement: "§8.5 Devane 2019 (a model): active muscle cuts head excursion at 5 g by 33.3 % braced and 7.6 % relaxed (soft check, reported)".into(),
+            holds: None,
+            numbers: format!("braced {:.1} %, relaxed {:.1} %", cut(braced), cut(relaxed)),
+        });
+    }
+    if let Some(r) = find(results, "sled_5g", model, ControlMode::Reflex) {
+        findings.push(Finding {
+            statement: "§8.6 first neck-muscle reflex about 100–130 ms after sled onset (reported)"
+                .into(),
+            holds: None,
+            numbers: match (r.neck_reflex_onset_s, sled_of(Some(r))) {
+                (Some(t), Some(_)) => format!("{:.0} ms after onset (5 g)", 1000.0 * (t - 0.02)),
+                _ => "no reflex onset".into(),
+            },
+        });
+    }
+    findings
+}
+
+/// `report.md`.
+pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSettings) -> String {
+    let mut md = String::new();
+    let _ = writeln!(md, "# Human-body scenes\n");
+    let _ = writeln!(
+        md,
+        "Every scene for every model and control mode ({} runs). Control levels: relaxed \
+         excitation {}, braced neck {}, trunk {}, limbs {}; reflex latency {} s, threshold {} \
+         l_opt/s, gain {} per l_opt/s; activation time constants {} / {} s. Excursions are \
+         forward (x) displacements relative to the sled from the start.\n",
+        results.len(),
+        settings.relaxed_excitation,
+        settings.braced_neck_excitation,
+        settings.braced_trunk_excitation,
+        settings.braced_limb_excitation,
+        settings.reflex_latency_s,
+        settings.reflex_threshold_lo_per_s,
+        settings.reflex_gain_per_lo_per_s,
+        settings.activation_time_constant_s,
+        settings.deactivation_time_constant_s,
+    );
+    if !failed.is_empty() {
+        let _ = writeln!(
+            md,
+            "## Failed runs\n\n| scene | model | control | error |\n|---|---|---|---|"
+        );
+        for f in failed {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} |",
+                f.scene, f.model, f.control, f.message
+            );
+        }
+        md.push('\n');
+    }
+    let mut scenes: Vec<&str> = Vec::new();
+    for r in results {
+        if !scenes.contains(&r.scene.as_str()) {
+            scenes.push(&r.scene);
+        }
+    }
+    let mut models: Vec<ModelKind> = Vec::new();
+    for r in results {
+        if !models.contains(&r.model) {
+            models.push(r.model);
+        }
+    }
+    for scene in &scenes {
+        let _ = writeln!(md, "## {scene}\n");
+        let sled = scene.starts_with("sled");
+        if sled {
+            let _ = writeln!(md, "![head excursion]({scene}_head_excursion.png)\n");
+            let _ = writeln!(
+                md,
+                "| model | control | head CoM (m) | T1 (m) | pelvis (m) | head pitch (deg) | upper-neck force (N) at (s) | upper-neck moment (N·m) at (s) | reflex onset (s) | worst joint overshoot (rad) |\n|---|---|---|---|---|---|---|---|---|---|"
+            );
+        } else {
+            let _ = writeln!(
+                md,
+                "| model | control | pelvis impact (m/s) | head impact (m/s) | hand impact (m/s) | time to pelvis contact (s) | hand before pelvis (ms) | hip contact force (N) | worst joint overshoot (rad) |\n|---|---|---|---|---|---|---|---|---|"
+            );
+        }
+        for r in results.iter().filter(|r| r.scene == *scene) {
+            let overshoot = format!(
+                "{} ({})",
+                fmt(r.worst_range_violation.0, 3),
+                r.worst_range_violation.1
+            );
+            match &r.metrics {
+                Metrics::Sled(m) => {
+                    let _ = writeln!(
+                        md,
+                        "| {} | {} | {} | {} | {} | {} | {} at {} | {} at {} | {} | {} |",
+                        r.model,
+                        r.control,
+                        fmt(m.head_excursion_m.value, 3),
+                        fmt(m.t1_excursion_m.value, 3),
+                        fmt(m.pelvis_excursion_m.value, 3),
+                        fmt(m.head_pitch_deg.value, 1),
+                        fmt(m.neck_force_n.value, 0),
+                        fmt(m.neck_force_n.time_s, 3),
+                        fmt(m.neck_moment_n_m.value, 1),
+                        fmt(m.neck_moment_n_m.time_s, 3),
+                        fmt_option(r.neck_reflex_onset_s, 3),
+                        overshoot
+                    );
+                }
+                Metrics::Fall(m) => {
+                    let lead = match (m.time_to_pelvis_contact_s, m.time_to_hand_contact_s) {
+                        (Some(p), Some(h)) => fmt(1000.0 * (p - h), 0),
+                        _ => "–".into(),
+                    };
+                    let _ = writeln!(
+                        md,
+                        "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                        r.model,
+                        r.control,
+                        fmt_option(m.pelvis_impact_velocity_m_per_s.map(|v| -v), 2),
+                        fmt_option(m.head_impact_velocity_m_per_s.map(|v| -v), 2),
+                        fmt_option(m.hand_impact_velocity_m_per_s.map(|v| -v), 2),
+                        fmt_option(m.time_to_pelvis_contact_s, 3),
+                        lead,
+                        fmt_option(m.hip_contact_force_n.map(|p| p.value), 0),
+                        overshoot
+                    );
+                }
+            }
+        }
+        md.push('\n');
+        if sled {
+            let _ = writeln!(
+                md,
+                "Published reference: the Beeman et al. 2012 tables were not available; the sheet \
+                 recalls relaxed head excursions of about 0.15–0.2 m at 2.5 g and 0.25–0.3 m at 5 g \
+                 (order of magnitude only, unverified: not an acceptance value).\n"
+            );
+        } else {
+            let _ = writeln!(
+                md,
+                "Published reference (Choi et al. 2015, 25 real falls of older adults, mean ± SD): \
+                 vertical impact velocity pelvis 2.14 ± 0.63, head 2.91 ± 0.86, hand 2.87 ± 1.60 m/s; \
+                 imbalance to pelvis impact 1.271 ± 0.648 s, start of descent to impact \
+                 0.583 ± 0.255 s. Young adults: hand contact 50 ± 40 ms before the pelvis (Feldman \
+                 & Robinovitch 2007). Hip impact force on the ground 4.0 ± 1.7 kN (Lim & Choi 2020, \
+                 a mass-spring estimate). The body here has rigid contact shapes and no soft \
+                 tissue over the hip, so its contact force is the impulse of a rigid impact spread \
+                 over one step: far above the soft-tissue values and not comparable with them.\n"
+            );
+        }
+    }
+    if scenes.iter().any(|s| s.starts_with("sled")) {
+        let _ = writeln!(md, "## Volunteer findings (human_body README §8)\n");
+        for &model in &models {
+            let findings = sled_findings(results, model);
+            if findings.is_empty() {
+                continue;
+            }
+            let _ = writeln!(
+                md,
+                "### {}\n\n| finding | holds | numbers |\n|---|---|---|",
+                model.name().to_uppercase()
+            );
+            for f in findings {
+                let holds = match f.holds {
+                    Some(true) => "holds",
+                    Some(false) => "does not hold",
+                    None => "reported",
+                };
+                let _ = writeln!(md, "| {} | {holds} | {} |", f.statement, f.numbers);
+            }
+            md.push('\n');
+        }
+        let _ = writeln!(
+            md,
+            "Why some findings do not hold: the body has no postural control, so its head sinks \
+             forward under gravity in every mode (about 0.1 m over 0.3 s without a pulse, even \
+             braced), and bracing is a fixed co-contraction of agonists and antagonists rather \
+             than the volunteers' push against the footrest; a braced neck also couples the \
+             head's inertia to the upper torso, which pulls T1 forward.\n"
+        );
+    }
+    md
+}
