@@ -11,7 +11,7 @@
 //! rotates about more than one axis (a flexed neck that also twists soon shows lateral
 //! bending well outside its range while its coordinates sit inside). So a ball joint's three
 //! ranges are applied as end stops on its true z-x-y angles, read from the link poses each
-//! step: outside a range by `d = θ − θ_bound`, a torque `−k·d·(1 + |d|/d₀) − c·dθ/dt` on
+//! step: outside a range by `d = θ − θ_bound`, a torque `−k·d·min(1 + |d|/d₀, 4) − c·dθ/dt` on
 //! that angle (a generalized
 //! force, applied as equal and opposite torques on the two links), with
 //! [`END_STOP_STIFFNESS_N_M_PER_RAD`], [`END_STOP_STIFFENING_RAD`] and
@@ -41,9 +41,13 @@ use crate::scene_file::PostureAngle;
 pub const END_STOP_STIFFNESS_N_M_PER_RAD: f64 = 5000.0;
 
 /// Beyond-range angle over which the end stops' stiffness doubles, rad: the stop stiffens
-/// with depth (`k·d·(1 + |d|/d₀)`), like a ligament; at 0.2 rad it is nine times as stiff,
-/// still below the stability limit.
+/// with depth (`k·d·min(1 + |d|/d₀, 4)`), like a ligament.
 pub const END_STOP_STIFFENING_RAD: f64 = 0.05;
+
+/// Cap of the stiffening factor: the stop's tangent stiffness stays below 7·k = 35 000 N·m/rad,
+/// so that two stops in series on the light neck link (the axial counter-rotation of its two
+/// joints) stay below the stability limit.
+pub const END_STOP_MAX_STIFFENING: f64 = 4.0;
 
 /// Damping of the ball joints' end stops while engaged, N·m·s/rad (about 0.3 of critical for
 /// the neck's axial rotation).
@@ -116,6 +120,7 @@ pub struct BodyJoint {
     dofs: Vec<(usize, f64)>,
     /// For each rotation: the Rapier joint axis of its multibody coordinate.
     axes: Vec<JointAxis>,
+
     /// For a ball joint, its three angles as coordinates read from the links (sheet signs
     /// applied through `signs`).
     angles: Vec<PathCoordinate>,
@@ -552,9 +557,9 @@ impl Body {
                 } else {
                     continue;
                 };
-                let generalized = -END_STOP_STIFFNESS_N_M_PER_RAD
-                    * beyond
-                    * (1.0 + beyond.abs() / END_STOP_STIFFENING_RAD)
+                let stiffening =
+                    (1.0 + beyond.abs() / END_STOP_STIFFENING_RAD).min(END_STOP_MAX_STIFFENING);
+                let generalized = -END_STOP_STIFFNESS_N_M_PER_RAD * beyond * stiffening
                     - END_STOP_DAMPING_N_M_S_PER_RAD * rate;
                 torque += state.rate_covector * (signs[k] * generalized);
             }

@@ -1,0 +1,70 @@
+//! All 48 runs (4 scenes × 3 models × 4 control modes): every one finishes with finite
+//! measurements; the joints stay within their ranges (up to the end stops' and limits'
+//! compliance) in every run but the EHTM falls, a known failure (README, "Known limits"); and
+//! the fall measurements are those of a fall.
+
+use std::path::Path;
+
+use human_scene::batch::{PlannedRun, run_all};
+use human_scene::body::RANGE_TOLERANCE_RAD;
+use human_scene::metrics::Metrics;
+use human_scene::{ControlMode, ControlSettings, RunSpec};
+use muscle::ModelKind;
+
+#[test]
+fn every_scene_model_and_control_mode() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/human");
+    let mut plan = Vec::new();
+    for scene in ["sled_2g5", "sled_5g", "fall_sideways", "fall_backward"] {
+        for model in ModelKind::ALL {
+            for control in ControlMode::ALL {
+                plan.push(PlannedRun {
+                    scene: dir.join(format!("{scene}.toml")),
+                    spec: RunSpec {
+                        model,
+                        control,
+                        settings: ControlSettings::default(),
+                    },
+                });
+            }
+        }
+    }
+    let threads = std::thread::available_parallelism().map_or(2, usize::from);
+    let results = run_all(&plan, threads, &|_, _| {});
+    assert_eq!(results.len(), 48);
+    for (planned, result) in plan.iter().zip(results) {
+        let label = format!(
+            "{} {} {}",
+            planned.scene.display(),
+            planned.spec.model,
+            planned.spec.control
+        );
+        let r = result.unwrap_or_else(|e| panic!("{label}: {e}"));
+        for series in [&r.series.pelvis_height_m, &r.series.head_height_m] {
+            assert!(series.iter().all(|v| v.is_finite()), "{label}");
+        }
+        let known_failure = r.model == ModelKind::Ehtm && r.scene.starts_with("fall");
+        if !known_failure {
+            assert!(
+                r.worst_range_violation.0 <= RANGE_TOLERANCE_RAD,
+                "{label}: {:?}",
+                r.worst_range_violation
+            );
+        }
+        match &r.metrics {
+            Metrics::Sled(m) => {
+                assert!(m.head_excursion_m.value.is_finite(), "{label}");
+                assert!(m.neck_force_n.value.is_finite(), "{label}");
+            }
+            Metrics::Fall(m) => {
+                // The pelvis reaches the floor, moving down, within the 1.5 s.
+                let t = m
+                    .time_to_pelvis_contact_s
+                    .unwrap_or_else(|| panic!("{label}"));
+                assert!(t > 0.3 && t < 1.5, "{label}: {t}");
+                let v = m.pelvis_impact_velocity_m_per_s.unwrap();
+                assert!(v < -0.5 && v > -6.0, "{label}: {v}");
+            }
+        }
+    }
+}
