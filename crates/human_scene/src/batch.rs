@@ -6,7 +6,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::error::HumanSceneError;
-use crate::run::{HumanRun, RunResult, RunSpec};
+use crate::run::{HumanRun, RunObserver, RunResult, RunSpec};
 use crate::scene_file::HumanSceneFile;
 
 /// One planned run.
@@ -26,6 +26,20 @@ pub fn run_all(
     threads: usize,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<Result<RunResult, HumanSceneError>> {
+    run_all_observed(plan, threads, progress, None)
+}
+
+/// Makes the observer of a planned run (e.g. its recorder), or says why it cannot.
+pub type ObserverFactory =
+    dyn Fn(&PlannedRun, &HumanRun) -> Result<Box<dyn RunObserver>, String> + Sync;
+
+/// [`run_all`] with an observer for every run made by `observers`.
+pub fn run_all_observed(
+    plan: &[PlannedRun],
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    observers: Option<&ObserverFactory>,
+) -> Vec<Result<RunResult, HumanSceneError>> {
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<RunResult, HumanSceneError>>>> =
@@ -40,7 +54,16 @@ pub fn run_all(
                     };
                     let result = HumanSceneFile::load(&planned.scene)
                         .and_then(|file| HumanRun::build(file, planned.spec))
-                        .and_then(HumanRun::run_to_end);
+                        .and_then(|run| match observers {
+                            None => run.run_to_end(),
+                            Some(make) => match make(planned, &run) {
+                                Ok(observer) => run.run_to_end_observed(observer),
+                                Err(message) => Err(HumanSceneError::Io {
+                                    file: planned.scene.clone(),
+                                    message: format!("observer: {message}"),
+                                }),
+                            },
+                        });
                     if let Ok(mut slots) = results.lock() {
                         slots[i] = Some(result);
                     }

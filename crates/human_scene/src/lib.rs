@@ -10,7 +10,8 @@
 //! * [`sled`], [`band`], [`fall`]: the sled with its pulse, seat and belts; the floor and the
 //!   perturbation of a fall.
 //! * [`run`]: one scene × model × control, stepped ([`HumanRun`]) and measured
-//!   ([`metrics`]).
+//!   ([`metrics`]); [`batch`]: many runs on worker threads;
+//! * `record` (cargo feature `rerun`): a run recorded to Rerun (`.rrd`).
 //!
 //! ```no_run
 //! use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunSpec};
@@ -37,6 +38,8 @@ mod error;
 pub mod fall;
 pub mod metrics;
 pub mod muscles;
+#[cfg(feature = "rerun")]
+pub mod record;
 pub mod run;
 pub mod scene_file;
 pub mod sled;

@@ -35,6 +35,14 @@ use crate::sled::Sled;
 /// Height of the pelvis origin above the floor in the standing reference pose, m (sheet §1).
 pub const STANDING_PELVIS_HEIGHT_M: f64 = 0.95;
 
+/// Something that watches a run step by step (a recorder, say).
+pub trait RunObserver: Send {
+    /// Called once after the run is built and after every step.
+    fn observe(&mut self, run: &HumanRun) -> Result<(), String>;
+    /// Called once at the end.
+    fn finish(self: Box<Self>) -> Result<(), String>;
+}
+
 /// Which model and control a run uses.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSpec {
@@ -416,6 +424,42 @@ impl HumanRun {
             self.step()?;
         }
         Ok(self.finish())
+    }
+
+    /// Steps to the end with `observer` seeing the run at the start and after every step,
+    /// then finishes the observer and returns the result.
+    pub fn run_to_end_observed(
+        mut self,
+        mut observer: Box<dyn RunObserver>,
+    ) -> Result<RunResult, HumanSceneError> {
+        let observe_error = |run: &HumanRun, message: String| HumanSceneError::Io {
+            file: run.file.path.clone(),
+            message: format!("observer: {message}"),
+        };
+        observer
+            .observe(&self)
+            .map_err(|m| observe_error(&self, m))?;
+        while !self.is_finished() {
+            self.step()?;
+            observer
+                .observe(&self)
+                .map_err(|m| observe_error(&self, m))?;
+        }
+        observer.finish().map_err(|m| observe_error(&self, m))?;
+        Ok(self.finish())
+    }
+
+    /// The sled's displacement at the current time (0 for falls), m.
+    pub fn sled_displacement_m(&self) -> f64 {
+        self.sled().map_or(0.0, |s| s.pulse.position(self.time_s()))
+    }
+
+    /// The floor's contact shapes (falls), for contact queries.
+    pub fn floor_colliders(&self) -> &[ColliderHandle] {
+        match &self.environment {
+            Environment::Fall { floor_colliders } => floor_colliders,
+            Environment::Sled { .. } => &[],
+        }
     }
 
     fn measure(&mut self) {

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use benchmark::figure::{Color, Figure, Panel, Series, SeriesStyle, model_color};
-use human_scene::batch::{PlannedRun, run_all};
+use human_scene::batch::{ObserverFactory, PlannedRun, run_all_observed};
 use human_scene::metrics::{FallMetrics, Metrics, Peak, SledMetrics};
 use human_scene::{ControlMode, ControlSettings, RunResult, RunSpec};
 use muscle::ModelKind;
@@ -31,7 +31,12 @@ pub struct HumanOptions {
     pub threads: usize,
     /// Show a progress bar.
     pub progress_bar: bool,
+    /// One Rerun recording per run under `out/recordings/<scene>/<model>_<control>.rrd`.
+    pub record: bool,
 }
+
+/// Record every this many rigid steps (2 ms at the scenes' 0.2 ms step).
+pub const RECORD_EVERY_STEPS: usize = 10;
 
 /// Why `musclebench human` failed.
 #[derive(Debug, thiserror::Error)]
@@ -47,6 +52,9 @@ pub enum HumanError {
         /// What went wrong.
         message: String,
     },
+    /// `--record` in a build without Rerun.
+    #[error("--record: this musclebench was built without the `rerun` feature")]
+    NoRerun,
     /// An unknown scene name.
     #[error("unknown human scene `{0}` (known: sled_2g5, sled_5g, fall_sideways, fall_backward)")]
     UnknownScene(String),
@@ -120,7 +128,9 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             bar.set_position(done as u64);
         }
     };
-    let outcomes = run_all(&plan, threads, &progress);
+    let recordings = options.out.join("recordings");
+    let factory = recorder_factory(&recordings, options.record)?;
+    let outcomes = run_all_observed(&plan, threads, &progress, factory.as_deref());
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
@@ -175,6 +185,43 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
         files,
         wall_time_s: started.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(feature = "rerun")]
+fn recorder_factory(dir: &Path, record: bool) -> Result<Option<Box<ObserverFactory>>, HumanError> {
+    use human_scene::record::HumanRecorder;
+    if !record {
+        return Ok(None);
+    }
+    let dir = dir.to_path_buf();
+    Ok(Some(Box::new(
+        move |planned: &PlannedRun, run: &human_scene::HumanRun| {
+            let scene = planned
+                .scene
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let folder = dir.join(scene);
+            std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+            let file = folder.join(format!(
+                "{}_{}.rrd",
+                planned.spec.model.name(),
+                planned.spec.control.name()
+            ));
+            let recorder = HumanRecorder::to_file(&file, run, RECORD_EVERY_STEPS)
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            Ok(Box::new(recorder) as Box<dyn human_scene::run::RunObserver>)
+        },
+    )))
+}
+
+#[cfg(not(feature = "rerun"))]
+fn recorder_factory(_dir: &Path, record: bool) -> Result<Option<Box<ObserverFactory>>, HumanError> {
+    if record {
+        Err(HumanError::NoRerun)
+    } else {
+        Ok(None)
+    }
 }
 
 fn write(file: &Path, text: &str) -> Result<(), HumanError> {

@@ -55,6 +55,9 @@ enum Command {
         /// Reflex threshold, optimal fibre lengths per second.
         #[arg(long, default_value_t = human_scene::ControlSettings::default().reflex_threshold_lo_per_s)]
         reflex_threshold: f64,
+        /// Also write one Rerun recording per run into OUT/recordings/<scene>/.
+        #[arg(long)]
+        record: bool,
         /// Worker threads [default: one per core].
         #[arg(long, default_value_t = 0)]
         threads: usize,
@@ -186,6 +189,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             scenes,
             reflex_latency_s,
             reflex_threshold,
+            record,
             threads,
             quiet,
         } => {
@@ -208,6 +212,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 settings,
                 threads,
                 progress_bar: !quiet,
+                record,
             })?;
             for f in &report.failed {
                 eprintln!(

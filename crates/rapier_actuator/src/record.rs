@@ -4,7 +4,8 @@
 //! `world/bodies/<link>` with its collider shapes as static children, every muscle as a line
 //! strip through its path points under `world/muscles/<name>` coloured from blue (slack) to red
 //! (at or above the force scale), and the muscle scalars as time series under
-//! `plots/<name>/{force_n,length_m,velocity_m_per_s,activation}`.
+//! `plots/<name>/{force_n,length_m,velocity_m_per_s,activation}` (or, for many muscles,
+//! `plots/muscles/<series>` with one series per muscle).
 
 use std::path::Path;
 
@@ -61,7 +62,16 @@ impl Scene {
 pub struct SceneRecorder {
     stream: rerun::RecordingStream,
     force_scale_n: f64,
+    combined_plots: bool,
 }
+
+/// The muscle series of a recording, in the order they are logged.
+const MUSCLE_SERIES: [(&str, [u8; 3]); 4] = [
+    ("force_n", [220, 60, 40]),
+    ("length_m", [60, 120, 220]),
+    ("velocity_m_per_s", [120, 120, 120]),
+    ("activation", [40, 160, 80]),
+];
 
 /// The force at which a muscle line is drawn fully red, N, unless changed with
 /// [`SceneRecorder::with_force_scale_n`].
@@ -75,6 +85,26 @@ impl SceneRecorder {
         let recorder = Self {
             stream,
             force_scale_n: DEFAULT_FORCE_SCALE_N,
+            combined_plots: false,
+        };
+        recorder.log_static(scene)?;
+        Ok(recorder)
+    }
+
+    /// As [`SceneRecorder::to_file`], but all muscles are one entity of line strips
+    /// (`world/muscles`, labelled with the muscle names) and their series are plotted as four
+    /// entities with one series per muscle,
+    /// `plots/muscles/{force_n,length_m,velocity_m_per_s,activation}`, instead of five entities
+    /// per muscle: far smaller recordings for many muscles.
+    pub fn to_file_with_combined_plots(
+        path: &Path,
+        scene: RecordView<'_>,
+    ) -> Result<Self, RecordError> {
+        let stream = rerun::RecordingStreamBuilder::new("musclebench").save(path)?;
+        let recorder = Self {
+            stream,
+            force_scale_n: DEFAULT_FORCE_SCALE_N,
+            combined_plots: true,
         };
         recorder.log_static(scene)?;
         Ok(recorder)
@@ -88,6 +118,7 @@ impl SceneRecorder {
         let recorder = Self {
             stream,
             force_scale_n: DEFAULT_FORCE_SCALE_N,
+            combined_plots: false,
         };
         recorder.log_static(scene)?;
         Ok(recorder)
@@ -97,6 +128,24 @@ impl SceneRecorder {
     pub fn with_force_scale_n(mut self, force_scale_n: f64) -> Self {
         self.force_scale_n = force_scale_n;
         self
+    }
+
+    /// Declares the world's up axis as +y instead of +z (for y-up models such as the human
+    /// body of `scenes/human`).
+    pub fn with_y_up(self) -> Result<Self, RecordError> {
+        self.stream
+            .log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Y_UP())?;
+        Ok(self)
+    }
+
+    /// The recording stream, to log more entities beside the scene's.
+    pub fn stream(&self) -> &rerun::RecordingStream {
+        &self.stream
+    }
+
+    /// The colour of `force_n` on this recording's scale (blue at 0 to red at the scale).
+    pub fn force_colour(&self, force_n: f64) -> rerun::Color {
+        force_colour(force_n, self.force_scale_n)
     }
 
     fn log_static(&self, scene: RecordView<'_>) -> Result<(), RecordError> {
@@ -117,14 +166,24 @@ impl SceneRecorder {
                 self.log_shape(&path, collider.shape(), &local)?;
             }
         }
+        if self.combined_plots {
+            let names: Vec<String> = scene
+                .muscles
+                .iter()
+                .map(|(_, a)| a.name().to_string())
+                .collect();
+            for (series, _) in MUSCLE_SERIES {
+                self.stream.log_static(
+                    format!("plots/muscles/{series}"),
+                    &rerun::SeriesLines::new()
+                        .with_names(names.iter().map(|n| format!("{n} {series}"))),
+                )?;
+            }
+            return Ok(());
+        }
         for (_, actuator) in scene.muscles.iter() {
             let name = actuator.name();
-            for (series, colour) in [
-                ("force_n", [220, 60, 40]),
-                ("length_m", [60, 120, 220]),
-                ("velocity_m_per_s", [120, 120, 120]),
-                ("activation", [40, 160, 80]),
-            ] {
+            for (series, colour) in MUSCLE_SERIES {
                 self.stream.log_static(
                     format!("plots/{name}/{series}"),
                     &rerun::SeriesLines::new()
@@ -225,6 +284,8 @@ impl SceneRecorder {
                 ),
             )?;
         }
+        let mut combined: [Vec<f64>; 4] = Default::default();
+        let (mut strips, mut colours, mut labels) = (Vec::new(), Vec::new(), Vec::new());
         for (_, actuator) in scene.muscles.iter() {
             let name = actuator.name();
             let points: Vec<[f32; 3]> = actuator
@@ -243,21 +304,42 @@ impl SceneRecorder {
                     ),
                     _ => (0.0, f64::NAN, f64::NAN, 0.0),
                 };
+            let values = [force, length, velocity, activation];
+            if self.combined_plots {
+                for (k, v) in values.into_iter().enumerate() {
+                    combined[k].push(v);
+                }
+                strips.push(points);
+                colours.push(force_colour(force, self.force_scale_n));
+                labels.push(name.to_string());
+                continue;
+            }
             rec.log(
                 format!("world/muscles/{name}"),
                 &rerun::LineStrips3D::new([points])
                     .with_colors([force_colour(force, self.force_scale_n)])
                     .with_radii([0.002]),
             )?;
-            for (series, value) in [
-                ("force_n", force),
-                ("length_m", length),
-                ("velocity_m_per_s", velocity),
-                ("activation", activation),
-            ] {
+            for ((series, _), value) in MUSCLE_SERIES.iter().zip(values) {
                 rec.log(
                     format!("plots/{name}/{series}"),
                     &rerun::Scalars::single(value),
+                )?;
+            }
+        }
+        if self.combined_plots {
+            rec.log(
+                "world/muscles",
+                &rerun::LineStrips3D::new(strips)
+                    .with_colors(colours)
+                    .with_radii([0.003])
+                    .with_labels(labels)
+                    .with_show_labels(false),
+            )?;
+            for ((series, _), values) in MUSCLE_SERIES.iter().zip(combined) {
+                rec.log(
+                    format!("plots/muscles/{series}"),
+                    &rerun::Scalars::new(values),
                 )?;
             }
         }
