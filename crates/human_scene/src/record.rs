@@ -180,7 +180,7 @@ impl HumanRecorder {
 impl RunObserver for HumanRecorder {
     fn observe(&mut self, run: &HumanRun) -> Result<(), String> {
         self.log_contacts(run).map_err(|e| e.to_string())?;
-        if run.steps_taken() % self.every == 0 || run.is_finished() {
+        if run.steps_taken().is_multiple_of(self.every) || run.is_finished() {
             self.record(run).map_err(|e| e.to_string())?;
         }
         Ok(())
