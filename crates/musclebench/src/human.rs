@@ -809,10 +809,13 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
         let _ = writeln!(
             md,
             "Why some findings do not hold: the body has no postural control, so its head sinks \
-             forward under gravity in every mode (about 0.1 m over 0.3 s without a pulse, even \
-             braced), and bracing is a fixed co-contraction of agonists and antagonists rather \
-             than the volunteers' push against the footrest; a braced neck also couples the \
-             head's inertia to the upper torso, which pulls T1 forward.\n"
+             forward under gravity in every mode (about 0.1 m over 0.3 s without any pulse, even \
+             braced), which both adds to every head excursion and makes the neck muscles \
+             lengthen from the start, so the reflex fires within a few ms of the start rather \
+             than 100–130 ms after the pulse; and bracing is a fixed co-contraction of agonists \
+             and antagonists rather than the volunteers' push against the footrest: braced limbs \
+             and a braced neck (each tried alone) carry their forward momentum into the upper \
+             torso, which moves T1 further, not less.\n"
         );
     }
     md
