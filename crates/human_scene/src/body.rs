@@ -54,8 +54,9 @@ pub const END_STOP_MAX_STIFFENING: f64 = 4.0;
 pub const END_STOP_DAMPING_N_M_S_PER_RAD: f64 = 1.0;
 
 /// How far beyond its range a joint may be pushed by large loads, rad: Rapier's hinge limits
-/// are compliant constraints, and the ball joints' end stops springs (0.05 rad under 100 N·m).
-pub const RANGE_TOLERANCE_RAD: f64 = 0.1;
+/// are compliant constraints, and the ball joints' end stops springs that give 0.15 rad under
+/// 3 kN·m (a muscle-free body landing on its back loads its lumbar joint with about 1.6 kN·m).
+pub const RANGE_TOLERANCE_RAD: f64 = 0.15;
 
 /// A body's centre of mass in the world, m, from its pose and its local centre of mass (Rapier's
 /// own world centre of mass is only refreshed by a step).

@@ -7,8 +7,8 @@
 //! * [`muscles`]: the 70 muscles of `muscles.toml` as `rapier_actuator` path actuators, every
 //!   one with the same model ([`muscle::ModelKind`]) and its parameter file of `models/human/`.
 //! * [`control`]: the control modes ([`ControlMode`]) and their one activation law.
-//! * [`sled`], [`band`], [`fall`]: the sled with its pulse, seat and belts; the floor and the
-//!   perturbation of a fall.
+//! * [`sled`], [`band`], [`fall`], [`hip_contact`]: the sled with its pulse, seat and belts;
+//!   the floor, the perturbation of a fall and the compliant hip-floor contact.
 //! * [`run`]: one scene × model × control, stepped ([`HumanRun`]) and measured
 //!   ([`metrics`]); [`batch`]: many runs on worker threads;
 //! * `record` (cargo feature `rerun`): a run recorded to Rerun (`.rrd`).
@@ -36,6 +36,7 @@ pub mod body;
 pub mod control;
 mod error;
 pub mod fall;
+pub mod hip_contact;
 pub mod metrics;
 pub mod muscles;
 #[cfg(feature = "rerun")]

@@ -7,7 +7,7 @@
 //! `plots/muscles/<series>` (one series per muscle). Added here: the belt bands under `world/belts/<name>` coloured by tension
 //! and `plots/belts/<name>/tension_n`; the run's summary quantities as time series under
 //! `plots/summary/` (sled: excursions and head pitch; falls: pelvis and head heights, hip
-//! contact force); first floor contacts of the pelvis, head and hands as points at
+//! contact force); first floor contacts of the pelvis, head and a hand as points at
 //! `world/events` and lines of the `events` text log. The world is declared y-up.
 
 use std::path::Path;
@@ -57,7 +57,7 @@ impl HumanRecorder {
         let recorder = SceneRecorder::to_file_with_combined_plots(path, view)?
             .with_force_scale_n(MUSCLE_FORCE_SCALE_N)
             .with_y_up()?;
-        let contacts = ["pelvis", "head", "forearm_hand_r", "forearm_hand_l"]
+        let contacts = ["pelvis", "head", "hand"]
             .iter()
             .map(|l| (l.to_string(), false))
             .collect();
@@ -131,45 +131,37 @@ impl HumanRecorder {
 
     /// Logs first floor contacts as they happen (checked every step).
     fn log_contacts(&mut self, run: &HumanRun) -> Result<(), RecordError> {
-        let floor = run.floor_colliders();
-        if floor.is_empty() {
-            return Ok(());
-        }
-        for (link, seen) in self.contacts.iter_mut() {
+        for ((name, contact), (_, seen)) in
+            run.first_contacts().iter().zip(self.contacts.iter_mut())
+        {
+            let Some((time_s, velocity)) = contact else {
+                continue;
+            };
             if *seen {
                 continue;
             }
+            *seen = true;
+            let link = match *name {
+                "hand" => "forearm_hand_r",
+                other => other,
+            };
             let Some(handle) = run.body().link(link) else {
                 continue;
             };
-            let body = &run.world.bodies[handle];
-            let touching = body.colliders().iter().any(|c| {
-                floor.iter().any(|f| {
-                    run.world
-                        .contact_pair(*c, *f)
-                        .is_some_and(|p| p.has_any_active_contact())
-                })
-            });
-            if !touching {
-                continue;
-            }
-            *seen = true;
             let rec = self.recorder.stream();
             rec.set_duration_secs("sim_time", run.time_s());
             rec.set_time_sequence("step", run.steps_taken() as i64);
-            let com = crate::body::centre_of_mass(body);
+            let com = crate::body::centre_of_mass(&run.world.bodies[handle]);
             rec.log(
                 "world/events",
                 &rerun::Points3D::new([com.as_vec3().to_array()])
                     .with_radii([0.04])
-                    .with_labels([format!("{link} contact")]),
+                    .with_labels([format!("{name} contact")]),
             )?;
             rec.log(
                 "events",
                 &rerun::TextLog::new(format!(
-                    "{link}: first floor contact at {:.4} s, vertical velocity {:.2} m/s",
-                    run.time_s(),
-                    body.linvel().y
+                    "{name}: first floor contact at {time_s:.4} s, vertical velocity {velocity:.2} m/s"
                 )),
             )?;
         }

@@ -63,6 +63,7 @@ enum Environment {
     },
     Fall {
         floor_colliders: Vec<ColliderHandle>,
+        hip: crate::hip_contact::HipContact,
     },
 }
 
@@ -215,8 +216,23 @@ impl HumanRun {
                     axis * fall.angular_velocity_rad_per_s,
                 );
                 let floor = build_floor(&mut world, file.ground_friction);
+                let floor_colliders = world.bodies[floor].colliders().to_vec();
+                let hip_links: Vec<RigidBodyHandle> = ["pelvis", "thigh_r", "thigh_l"]
+                    .iter()
+                    .filter_map(|l| body.link(l))
+                    .collect();
+                let hip = crate::hip_contact::HipContact::new(
+                    &mut world,
+                    &hip_links,
+                    body.link("pelvis"),
+                    &floor_colliders,
+                    fall.hip_contact_stiffness_n_per_m,
+                    fall.hip_contact_damping_n_s_per_m,
+                    file.ground_friction,
+                );
                 Environment::Fall {
-                    floor_colliders: world.bodies[floor].colliders().to_vec(),
+                    floor_colliders,
+                    hip,
                 }
             }
         };
@@ -398,11 +414,14 @@ impl HumanRun {
         self.muscles
             .step(&mut self.world.bodies, &self.world.colliders, dt)
             .map_err(actuator_error)?;
-        if let Environment::Sled { sled, bands } = &mut self.environment {
-            for band in bands.iter_mut() {
-                band.apply(&mut self.world, t).map_err(actuator_error)?;
+        match &mut self.environment {
+            Environment::Sled { sled, bands } => {
+                for band in bands.iter_mut() {
+                    band.apply(&mut self.world, t).map_err(actuator_error)?;
+                }
+                sled.drive(&mut self.world, t + dt);
             }
-            sled.drive(&mut self.world, t + dt);
+            Environment::Fall { hip, .. } => hip.apply(&mut self.world),
         }
         self.world.step();
         self.step += 1;
@@ -454,10 +473,22 @@ impl HumanRun {
         self.sled().map_or(0.0, |s| s.pulse.position(self.time_s()))
     }
 
+    /// The first floor contacts so far of the pelvis, the head and a hand (falls): time, s,
+    /// and vertical velocity just before, m/s.
+    pub fn first_contacts(&self) -> [(&'static str, Option<(f64, f64)>); 3] {
+        [
+            ("pelvis", self.contacts.pelvis),
+            ("head", self.contacts.head),
+            ("hand", self.contacts.hand),
+        ]
+    }
+
     /// The floor's contact shapes (falls), for contact queries.
     pub fn floor_colliders(&self) -> &[ColliderHandle] {
         match &self.environment {
-            Environment::Fall { floor_colliders } => floor_colliders,
+            Environment::Fall {
+                floor_colliders, ..
+            } => floor_colliders,
             Environment::Sled { .. } => &[],
         }
     }
@@ -510,52 +541,39 @@ impl HumanRun {
                     }
                 }
             }
-            Environment::Fall { floor_colliders } => {
-                let dt = self.file.time_step_s;
-                let touching = |link: &str| -> (bool, DVec3) {
+            Environment::Fall {
+                floor_colliders,
+                hip,
+            } => {
+                let touching = |link: &str| -> bool {
                     let Some(h) = self.body.link(link) else {
-                        return (false, DVec3::ZERO);
+                        return false;
                     };
-                    let rb = &self.world.bodies[h];
-                    let mut touch = false;
-                    let mut impulse = DVec3::ZERO;
-                    for c in rb.colliders() {
-                        for f in floor_colliders {
-                            if let Some(pair) = self.world.contact_pair(*c, *f)
-                                && pair.has_any_active_contact()
-                            {
-                                touch = true;
-                                impulse += pair.total_impulse().as_dvec3();
-                            }
-                        }
-                    }
-                    (touch, impulse)
+                    self.world.bodies[h].colliders().iter().any(|c| {
+                        floor_colliders.iter().any(|f| {
+                            self.world
+                                .contact_pair(*c, *f)
+                                .is_some_and(|pair| pair.has_any_active_contact())
+                        })
+                    })
                 };
-                let mut hip = DVec3::ZERO;
-                for link in ["pelvis", "thigh_r", "thigh_l"] {
-                    hip += touching(link).1;
-                }
-                s.hip_contact_force_n.push(if self.step == 0 {
-                    0.0
-                } else {
-                    hip.length() / dt
-                });
+                s.hip_contact_force_n.push(hip.force_n());
                 let vy = |link: &str| {
                     self.body
                         .link(link)
                         .map_or(0.0, |h| f64::from(self.world.bodies[h].linvel().y))
                 };
                 let previous = self.contacts.previous_vertical_velocity;
-                if self.contacts.pelvis.is_none() && touching("pelvis").0 {
+                if self.contacts.pelvis.is_none() && hip.pelvis_touching() {
                     self.contacts.pelvis = Some((t, previous[0]));
                 }
-                if self.contacts.head.is_none() && touching("head").0 {
+                if self.contacts.head.is_none() && touching("head") {
                     self.contacts.head = Some((t, previous[1]));
                 }
                 if self.contacts.hand.is_none() {
-                    if touching("forearm_hand_r").0 {
+                    if touching("forearm_hand_r") {
                         self.contacts.hand = Some((t, previous[2]));
-                    } else if touching("forearm_hand_l").0 {
+                    } else if touching("forearm_hand_l") {
                         self.contacts.hand = Some((t, previous[3]));
                     }
                 }

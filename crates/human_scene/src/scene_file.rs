@@ -117,6 +117,10 @@ pub struct FallSpec {
     pub lean_rad: f64,
     /// Initial angular velocity of the whole body about that edge, rad/s.
     pub angular_velocity_rad_per_s: f64,
+    /// Stiffness of the compliant hip-floor contact (soft tissue over the hip), N/m.
+    pub hip_contact_stiffness_n_per_m: f64,
+    /// Damping of the compliant hip-floor contact, N·s/m.
+    pub hip_contact_damping_n_s_per_m: f64,
 }
 
 /// A human scene file, read and validated.
@@ -339,6 +343,20 @@ impl HumanSceneFile {
                     fall.lean_rad,
                     fall.lean_rad.abs() < 1.0,
                     "(-1, 1)",
+                )?;
+                check(
+                    "fall.hip_contact_stiffness_n_per_m",
+                    fall.hip_contact_stiffness_n_per_m,
+                    fall.hip_contact_stiffness_n_per_m > 0.0
+                        && fall.hip_contact_stiffness_n_per_m <= 1e6,
+                    "(0, 1e6]",
+                )?;
+                check(
+                    "fall.hip_contact_damping_n_s_per_m",
+                    fall.hip_contact_damping_n_s_per_m,
+                    fall.hip_contact_damping_n_s_per_m >= 0.0
+                        && fall.hip_contact_damping_n_s_per_m <= 1e4,
+                    "[0, 1e4]",
                 )?;
                 check(
                     "fall.angular_velocity_rad_per_s",

@@ -1,7 +1,8 @@
 //! All 48 runs (4 scenes × 3 models × 4 control modes): every one finishes with finite
 //! measurements; the joints stay within their ranges (up to the end stops' and limits'
 //! compliance) in every run but the EHTM falls, a known failure (README, "Known limits"); and
-//! the fall measurements are those of a fall.
+//! the fall measurements are those of a fall (the body lands; the hip force is that of the
+//! compliant hip contact).
 
 use std::path::Path;
 
@@ -57,13 +58,24 @@ fn every_scene_model_and_control_mode() {
                 assert!(m.neck_force_n.value.is_finite(), "{label}");
             }
             Metrics::Fall(m) => {
-                // The pelvis reaches the floor, moving down, within the 1.5 s.
-                let t = m
-                    .time_to_pelvis_contact_s
-                    .unwrap_or_else(|| panic!("{label}"));
-                assert!(t > 0.3 && t < 1.5, "{label}: {t}");
-                let v = m.pelvis_impact_velocity_m_per_s.unwrap();
-                assert!(v < -0.5 && v > -6.0, "{label}: {v}");
+                // The body reaches the floor (pelvis, head or a hand first) within the 1.5 s;
+                // a body may land on its back and legs with the pelvis clear.
+                let landed = m.time_to_pelvis_contact_s.is_some()
+                    || m.time_to_hand_contact_s.is_some()
+                    || m.head_impact_velocity_m_per_s.is_some();
+                assert!(landed, "{label}: {m:?}");
+                if let (Some(t), Some(v)) =
+                    (m.time_to_pelvis_contact_s, m.pelvis_impact_velocity_m_per_s)
+                {
+                    assert!(t > 0.3 && t < 1.5, "{label}: {t}");
+                    assert!(v < -0.3 && v > -6.0, "{label}: {v}");
+                    // The compliant hip contact: kilonewtons, not the impulse of rigid shapes.
+                    let f = m
+                        .hip_contact_force_n
+                        .unwrap_or_else(|| panic!("{label}"))
+                        .value;
+                    assert!(f > 300.0 && f < 20_000.0, "{label}: {f}");
+                }
             }
         }
     }

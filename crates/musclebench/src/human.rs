@@ -778,9 +778,10 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
                  imbalance to pelvis impact 1.271 ± 0.648 s, start of descent to impact \
                  0.583 ± 0.255 s. Young adults: hand contact 50 ± 40 ms before the pelvis (Feldman \
                  & Robinovitch 2007). Hip impact force on the ground 4.0 ± 1.7 kN (Lim & Choi 2020, \
-                 a mass-spring estimate). The body here has rigid contact shapes and no soft \
-                 tissue over the hip, so its contact force is the impulse of a rigid impact spread \
-                 over one step: far above the soft-tissue values and not comparable with them.\n"
+                 a mass-spring estimate). The hip contact here is a compliant pelvis/thigh-floor \
+                 contact standing for the soft tissue over the hip (70 kN/m, 800 N·s/m, a \
+                 choice); a body that lands on its back and legs with the pelvis clear has no \
+                 pelvis contact (–).\n"
             );
         }
     }

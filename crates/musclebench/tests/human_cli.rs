@@ -1,0 +1,89 @@
+//! `musclebench human` end to end on one sled run and one fall: summary.json with the
+//! issue's keys, report.md, the plots and the CSVs; bad arguments are errors.
+
+use std::process::Command;
+
+fn musclebench(args: &[&str]) -> (bool, String, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_musclebench"))
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    (
+        output.status.success(),
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn one_sled_and_one_fall_write_summary_report_plots_and_csvs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let (ok, stdout, stderr) = musclebench(&[
+        "human",
+        "--out",
+        out,
+        "--scenes",
+        "sled_2g5,fall_sideways",
+        "--models",
+        "mat156",
+        "--controls",
+        "relaxed",
+        "--quiet",
+    ]);
+    assert!(ok, "stdout: {stdout}\nstderr: {stderr}");
+    assert!(stdout.contains("2 runs (0 failed)"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    let sled = &summary["human"]["sled_2g5"]["mat156"]["relaxed"];
+    for key in [
+        "head_excursion_m",
+        "head_excursion_time_s",
+        "t1_excursion_m",
+        "pelvis_excursion_m",
+        "head_pitch_deg",
+        "neck_force_n",
+        "neck_force_time_s",
+        "neck_moment_n_m",
+        "neck_moment_time_s",
+    ] {
+        assert!(sled[key].is_number(), "{key}: {sled}");
+    }
+    let fall = &summary["human"]["fall_sideways"]["mat156"]["relaxed"];
+    for key in [
+        "pelvis_impact_velocity_m_per_s",
+        "head_impact_velocity_m_per_s",
+        "hand_impact_velocity_m_per_s",
+        "time_to_pelvis_contact_s",
+        "hip_contact_force_n",
+    ] {
+        assert!(fall.get(key).is_some(), "{key}: {fall}");
+    }
+    assert!(fall["time_to_pelvis_contact_s"].as_f64().unwrap() > 0.3);
+    assert!(summary["control_settings"]["relaxed_excitation"].as_f64() == Some(0.02));
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(report.contains("## sled_2g5") && report.contains("## fall_sideways"));
+    assert!(report.contains("Choi et al. 2015"));
+    for file in [
+        "sled_2g5_head_excursion.png",
+        "fall_impact_velocities.png",
+        "human/sled_2g5/mat156_relaxed.csv",
+        "human/fall_sideways/mat156_relaxed.csv",
+    ] {
+        let meta = std::fs::metadata(dir.path().join(file)).unwrap();
+        assert!(meta.len() > 100, "{file}");
+    }
+}
+
+#[test]
+fn unknown_scenes_and_control_modes_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let (ok, _, stderr) = musclebench(&["human", "--out", out, "--scenes", "sled_9g"]);
+    assert!(!ok);
+    assert!(stderr.contains("unknown human scene `sled_9g`"), "{stderr}");
+    let (ok, _, stderr) = musclebench(&["human", "--out", out, "--controls", "tense"]);
+    assert!(!ok);
+    assert!(stderr.contains("unknown control mode `tense`"), "{stderr}");
+}
