@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use benchmark::figure::{Color, Figure, Panel, Series, SeriesStyle, model_color};
+use benchmark::runner::write_file;
 use human_scene::batch::{ObserverFactory, PlannedRun, run_all_observed};
 use human_scene::metrics::{FallMetrics, Metrics, Peak, SledMetrics};
 use human_scene::{ControlMode, ControlSettings, RunResult, RunSpec};
@@ -45,6 +46,9 @@ pub enum HumanError {
     #[error(transparent)]
     Scene(#[from] human_scene::HumanSceneError),
     /// An output file cannot be written.
+    #[error(transparent)]
+    Write(#[from] benchmark::BenchmarkError),
+    /// A figure cannot be written.
     #[error("{file}: {message}")]
     Output {
         /// The file.
@@ -158,12 +162,12 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             r.model.name(),
             r.control.name()
         ));
-        write(&file, &series_csv(r))?;
+        write_file(&file, &series_csv(r))?;
         files.push(file);
     }
     let summary = summary_json(&results, &failed, &options.settings);
     let file = options.out.join("summary.json");
-    write(
+    write_file(
         &file,
         &serde_json::to_string_pretty(&summary).unwrap_or_default(),
     )?;
@@ -177,7 +181,7 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
         files.push(file);
     }
     let file = options.out.join("report.md");
-    write(&file, &report(&results, &failed, &options.settings))?;
+    write_file(&file, &report(&results, &failed, &options.settings))?;
     files.push(file);
     Ok(HumanReport {
         results,
@@ -222,17 +226,6 @@ fn recorder_factory(_dir: &Path, record: bool) -> Result<Option<Box<ObserverFact
     } else {
         Ok(None)
     }
-}
-
-fn write(file: &Path, text: &str) -> Result<(), HumanError> {
-    let error = |e: std::io::Error| HumanError::Output {
-        file: file.to_path_buf(),
-        message: e.to_string(),
-    };
-    if let Some(dir) = file.parent() {
-        std::fs::create_dir_all(dir).map_err(error)?;
-    }
-    std::fs::write(file, text).map_err(error)
 }
 
 /// The time series of a run as CSV.
@@ -403,22 +396,26 @@ fn control_color(control: ControlMode) -> Color {
     }
 }
 
-/// The plots: head excursion against time per sled scene (a panel per model, a line per
-/// control mode), and the fall impact velocities (a panel per fall scene).
-fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
-    let mut figures = Vec::new();
+/// The scenes and the models of `results`, each once, in the order they first appear.
+fn scenes_and_models(results: &[RunResult]) -> (Vec<&str>, Vec<ModelKind>) {
     let mut scenes: Vec<&str> = Vec::new();
+    let mut models: Vec<ModelKind> = Vec::new();
     for r in results {
         if !scenes.contains(&r.scene.as_str()) {
             scenes.push(&r.scene);
         }
-    }
-    let mut models: Vec<ModelKind> = Vec::new();
-    for r in results {
         if !models.contains(&r.model) {
             models.push(r.model);
         }
     }
+    (scenes, models)
+}
+
+/// The plots: head excursion against time per sled scene (a panel per model, a line per
+/// control mode), and the fall impact velocities (a panel per fall scene).
+fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
+    let mut figures = Vec::new();
+    let (scenes, models) = scenes_and_models(results);
     for scene in scenes.iter().filter(|s| s.starts_with("sled")) {
         let panels = models
             .iter()
@@ -689,18 +686,7 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
         }
         md.push('\n');
     }
-    let mut scenes: Vec<&str> = Vec::new();
-    for r in results {
-        if !scenes.contains(&r.scene.as_str()) {
-            scenes.push(&r.scene);
-        }
-    }
-    let mut models: Vec<ModelKind> = Vec::new();
-    for r in results {
-        if !models.contains(&r.model) {
-            models.push(r.model);
-        }
-    }
+    let (scenes, models) = scenes_and_models(results);
     for scene in &scenes {
         let _ = writeln!(md, "## {scene}\n");
         let sled = scene.starts_with("sled");
