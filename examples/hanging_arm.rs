@@ -64,8 +64,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         view(&world, bodies, &muscles, 0),
     )?;
     for step in 1..=1500 {
-        muscles.step(&mut world.bodies, &world.colliders, 1e-3)?;
-        world.step();
+        muscles.step_world(&mut world)?;
         recorder.record(view(&world, bodies, &muscles, step))?;
     }
     recorder.finish()?;

@@ -7,6 +7,10 @@
 
 use std::path::{Path, PathBuf};
 
+/// The README's Rust snippets, compiled and run as doctests from the workspace root.
+#[doc = include_str!("../../README.md")]
+mod readme {}
+
 /// The workspace root.
 pub fn workspace_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()

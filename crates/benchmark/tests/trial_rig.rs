@@ -1,6 +1,6 @@
 //! A benchmark trial run on the one-muscle rig (1 ms rigid steps, the muscle sub-stepped)
 //! gives the force of the reference stepping (`musclebench simulate`: the model alone at its
-//! reference step on the same piecewise-linear input) at every output sample, within 1e-3 of
+//! reference step on the same piecewise-linear input) at every output sample, within 1e-9 of
 //! the trial's peak force; and the VEXAT 9 mm at 9 mm/s stretch lands on the values an
 //! independent reproduction of the paper reports (protocols.md §6.2).
 
@@ -76,7 +76,7 @@ fn assert_matches_reference(record: &TrialRecord, reference: &[(f64, f64)]) {
             record.time_s[i]
         );
         assert!(
-            (record.force_n[i] - f).abs() <= 1e-3 * peak,
+            (record.force_n[i] - f).abs() <= 1e-9 * peak,
             "t = {t}: rig {} N, reference {f} N (peak {peak} N)",
             record.force_n[i]
         );

@@ -437,23 +437,20 @@ impl HumanRun {
             })
         });
         self.apply_controls();
+        // The scene's own loads (end stops, belts, hip contact) are set anew every step; the
+        // muscle set adds its loads for the rigid step only and takes them off after it.
         for &h in &self.links {
             let body = &mut self.world.bodies[h];
             body.reset_forces(true);
             body.reset_torques(true);
-            self.muscles.forget_applied_forces(h);
         }
         self.body.apply_end_stops(&mut self.world);
-        self.muscles.set_time_s(t);
         let scene = self.file.path.clone();
         let actuator_error = |source| HumanSceneError::Actuator {
             scene: scene.clone(),
             time_s: t,
             source: Box::new(source),
         };
-        self.muscles
-            .step(&mut self.world.bodies, &self.world.colliders, dt)
-            .map_err(actuator_error)?;
         match &mut self.environment {
             Environment::Sled { sled, bands } => {
                 for band in bands.iter_mut() {
@@ -463,7 +460,12 @@ impl HumanRun {
             }
             Environment::Fall { hip, .. } => hip.apply(&mut self.world),
         }
+        self.muscles.set_time_s(t);
+        self.muscles
+            .begin_step(&mut self.world.bodies, &self.world.colliders, dt)
+            .map_err(actuator_error)?;
         self.world.step();
+        self.muscles.end_step(&mut self.world.bodies);
         self.step += 1;
         let pelvis = self.com("pelvis");
         if !pelvis.is_finite() {

@@ -124,10 +124,11 @@ fn substep_in_set(c: &mut Criterion) {
                         drive(&mut world, carriage, step as usize);
                         let start = Instant::now();
                         muscles
-                            .step(&mut world.bodies, &world.colliders, 1e-3)
+                            .begin_step(&mut world.bodies, &world.colliders, 1e-3)
                             .unwrap();
                         elapsed += start.elapsed();
                         world.step();
+                        muscles.end_step(&mut world.bodies);
                         done += 1;
                     }
                 }
@@ -208,10 +209,7 @@ fn skeleton_100_vexat(c: &mut Criterion) {
                 let (mut world, mut muscles) = skeleton_with_muscles();
                 for _ in 0..500.min(iterations - done) {
                     let start = Instant::now();
-                    muscles
-                        .step(&mut world.bodies, &world.colliders, 1e-3)
-                        .unwrap();
-                    world.step();
+                    muscles.step_world(&mut world).unwrap();
                     elapsed += start.elapsed();
                     done += 1;
                 }

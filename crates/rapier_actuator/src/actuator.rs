@@ -1,6 +1,8 @@
 //! A muscle actuator: a path, a muscle model and its control source.
 
 use muscle::{MuscleInput, MuscleModel, MuscleOutput};
+use rapier3d::dynamics::RigidBodyHandle;
+use rapier3d::math::glamx::glam::DVec3;
 
 use crate::control::ControlSource;
 use crate::path::{MusclePath, PathKinematics};
@@ -84,10 +86,51 @@ impl MuscleActuator {
     }
 
     /// The tension applied to the bodies during the last rigid step: the mean of the sub-step
-    /// forces, N.
+    /// forces, N (after [`crate::MuscleSet::initialize`] and before the first step: the force at
+    /// the start time).
     pub fn applied_tension_n(&self) -> f64 {
         self.applied_tension_n
     }
+
+    /// The force the muscle exerts at each point on its path during the last rigid step, in
+    /// the world frame, from the origin to the insertion: `T·u_0` at the origin, `T·(u_k −
+    /// u_{k−1})` at a via point, `−T·u_last` at the insertion (`T` the
+    /// [applied tension](Self::applied_tension_n), `u_k` the unit segment vectors of
+    /// [`Self::kinematics`]). The forces sum to zero. A moving point's work in its body, which
+    /// the set applies as a generalized force on its coordinate, is not part of them.
+    pub fn point_forces(&self) -> impl Iterator<Item = PointForce> + '_ {
+        let k = &self.kinematics;
+        let tension = self.applied_tension_n;
+        let segments = k.directions.len();
+        (0..k.points_m.len()).map(move |j| {
+            let after = if j < segments {
+                k.directions[j]
+            } else {
+                DVec3::ZERO
+            };
+            let before = if j > 0 {
+                k.directions[j - 1]
+            } else {
+                DVec3::ZERO
+            };
+            PointForce {
+                body: k.bodies[j],
+                point_m: k.points_m[j],
+                force_n: (after - before) * tension,
+            }
+        })
+    }
+}
+
+/// The force of a muscle at one point of its path (see [`MuscleActuator::point_forces`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointForce {
+    /// The body the point is on.
+    pub body: RigidBodyHandle,
+    /// The point in the world, m.
+    pub point_m: DVec3,
+    /// The force on the body at the point, world frame, N.
+    pub force_n: DVec3,
 }
 
 impl std::fmt::Debug for MuscleActuator {

@@ -67,7 +67,8 @@ pub enum ActuatorError {
         /// What is wrong.
         problem: String,
     },
-    /// The rigid time step is not a whole number of the muscle's reference steps.
+    /// The rigid time step is not a whole number of the muscle's reference steps, under
+    /// [`crate::set::SubStepping::Strict`].
     #[error(
         "muscle `{muscle}`: the rigid time step {rigid_dt_s} s is not a whole multiple of the \
          {model} reference step {model_dt_s} s"
@@ -82,9 +83,33 @@ pub enum ActuatorError {
         /// The model's reference step, s.
         model_dt_s: f64,
     },
-    /// A handle that is not (or no longer) in the muscle set.
-    #[error("no muscle with handle {0:?} in the set")]
-    UnknownMuscle(crate::set::MuscleHandle),
+    /// A rigid step that would take more than [`crate::set::MAX_SUB_STEPS`] muscle sub-steps.
+    #[error(
+        "muscle `{muscle}`: the rigid time step {rigid_dt_s} s would take {count} sub-steps of \
+         the reference step {model_dt_s} s (at most {max})",
+        max = crate::set::MAX_SUB_STEPS
+    )]
+    TooManySubSteps {
+        /// The muscle.
+        muscle: String,
+        /// The rigid step, s.
+        rigid_dt_s: f64,
+        /// The model's reference step, s.
+        model_dt_s: f64,
+        /// The number of sub-steps it would take.
+        count: f64,
+    },
+    /// A rigid step that is negative or not finite.
+    #[error("the rigid time step {dt_s} s must be finite and not negative")]
+    InvalidTimeStep {
+        /// The step, s.
+        dt_s: f64,
+    },
+    /// `begin_step` called again before `end_step`.
+    #[error(
+        "begin_step was called twice without end_step: end each rigid step before beginning the next"
+    )]
+    StepOrder,
     /// The muscle model failed.
     #[error("muscle `{muscle}`: {source}")]
     Model {

@@ -5,9 +5,11 @@
 //!   and segment directions, in `f64`.
 //! * [`MuscleActuator`]: a path, a boxed [`muscle::MuscleModel`] of any kind, and its
 //!   [`ControlSource`].
-//! * [`MuscleSet`]: the muscles of a scene, stepped in lockstep with the rigid-body solver
-//!   with whole numbers of muscle sub-steps per rigid step; see [`set`] for the coupling
-//!   scheme, its order of accuracy and its precision.
+//! * [`MuscleSet`]: the muscles of a scene, stepped in lockstep with the rigid-body solver:
+//!   any rigid step (Rapier's own `f32` `integration_parameters.dt` included) cut into muscle
+//!   sub-steps at each model's reference step, the muscles' loads on the bodies for the rigid
+//!   step only, so the user's own forces and torques stay exactly as the user left them; see
+//!   [`set`] for the calling orders, the coupling scheme, its order of accuracy and precision.
 //!
 //! * [`skeleton`] and [`scene`]: URDF skeletons and scene files (muscles on named links,
 //!   kinematic joint drivers, probes), built into a Rapier world and stepped;
@@ -16,6 +18,9 @@
 //! The muscle state stays `f64` whatever float the rigid solver uses; [`convert`] is the one
 //! place where the two meet.
 //!
+//! A soleus pulls a 50 kg mass towards a fixed ground, at Rapier's default step of 1/60 s,
+//! while the user keeps a constant torque of their own on the mass:
+//!
 //! ```
 //! use muscle::mat156::{Mat156, Mat156Params};
 //! use muscle::{Control, MuscleModel};
@@ -23,14 +28,13 @@
 //! use rapier_actuator::{ControlSource, MuscleActuator, MusclePath, MuscleSet, PathPoint};
 //! use rapier3d::math::glamx::glam::DVec3;
 //!
-//! let mut world = PhysicsWorld::new();
+//! let mut world = PhysicsWorld::new(); // Rapier's defaults: dt = 1/60 s (an f32)
 //! world.gravity = Vector::ZERO;
-//! world.integration_parameters.dt = 1e-3;
 //! let ground = world.bodies.insert(RigidBodyBuilder::fixed());
 //! let mass = world.bodies.insert(
 //!     RigidBodyBuilder::dynamic()
 //!         .translation(Vector::new(0.0452658, 0.0, 0.0))
-//!         .additional_mass(1.0),
+//!         .additional_mass(50.0),
 //! );
 //! let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/catsoleus/hl2002.toml");
 //! let model = Mat156::new(Mat156Params::load(file)?);
@@ -49,13 +53,20 @@
 //!     Box::new(model),
 //!     ControlSource::Constant(Control::Excitation(1.0)),
 //! ));
-//! for _ in 0..100 {
-//!     muscles.step(&mut world.bodies, &world.colliders, 1e-3)?;
-//!     world.step();
+//! // The user's own torque, set once: Rapier keeps it until the user resets it.
+//! let user_torque = Vector::new(0.0, 0.0, 0.01);
+//! world.bodies[mass].add_torque(user_torque, true);
+//! for _ in 0..12 {
+//!     muscles.step_world(&mut world)?; // muscles' sub-steps, world.step(), loads off again
 //! }
-//! // The active muscle pulls the mass towards the ground.
+//! // The active muscle pulls the mass towards the ground ...
 //! assert!(world.bodies[mass].translation().x < 0.0452658);
-//! assert!(muscles.get(soleus).unwrap().applied_tension_n() > 0.0);
+//! assert!(muscles[soleus].applied_tension_n() > 0.0);
+//! // ... and the user's torque is still exactly theirs, with no muscle force left behind.
+//! assert_eq!(world.bodies[mass].user_torque(), user_torque);
+//! assert_eq!(world.bodies[mass].user_force(), Vector::ZERO);
+//! // 12 rigid steps of 1/60 s as Rapier stores it, in sub-steps of at most 1e-4 s.
+//! assert!((muscles.time_s() - 12.0 * f64::from(1.0_f32 / 60.0)).abs() < 1e-15);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -72,7 +83,7 @@ pub mod set;
 pub mod skeleton;
 pub mod waveform;
 
-pub use actuator::MuscleActuator;
+pub use actuator::{MuscleActuator, PointForce};
 pub use control::ControlSource;
 pub use coordinate::{CoordinateKind, CoordinateTable, PathCoordinate, ZxyAngle};
 pub use error::ActuatorError;
@@ -80,7 +91,7 @@ pub use path::{
     BodyMotion, MIN_SEGMENT_LENGTH_M, MusclePath, PathKinematics, PathPoint, PointRule,
 };
 pub use scene::{Scene, SceneError, SceneFile};
-pub use set::{KinematicHint, MuscleHandle, MuscleSet};
+pub use set::{BodyDriver, MuscleHandle, MuscleSet, SubStepping};
 pub use waveform::Waveform;
 
 pub use muscle;

@@ -10,7 +10,7 @@
 //! joint_model = "impulse"          # or "multibody"
 //! fixed_root = true                # the URDF root links are fixed bodies
 //! gravity_m_per_s2 = [0.0, 0.0, 0.0]
-//! time_step_s = 0.001              # rigid step; a whole multiple of every model's step
+//! time_step_s = 0.001              # rigid step; muscles sub-step at their reference step
 //! duration_s = 13.38
 //! solver_iterations = 4            # Rapier substeps per rigid step
 //!
@@ -68,7 +68,7 @@ use crate::control::ControlSource;
 use crate::convert::{PoseF64, pose_to_f64};
 use crate::error::ActuatorError;
 use crate::path::{BodyMotion, MusclePath, PathPoint};
-use crate::set::{KinematicHint, MuscleHandle, MuscleSet};
+use crate::set::{MuscleHandle, MuscleSet};
 use crate::skeleton::{JointKind, JointModel, Skeleton, SkeletonError, SkeletonJoint, compose};
 use crate::waveform::Waveform;
 
@@ -788,7 +788,6 @@ pub struct Scene {
     skeleton: Skeleton,
     muscles: MuscleSet,
     muscle_handles: Vec<(String, MuscleHandle)>,
-    drivers: Vec<Driver>,
     step: usize,
 }
 
@@ -946,37 +945,25 @@ impl Scene {
                 });
             }
         }
+        // The set moves the driven links and gives every muscle their exact motion.
+        for driver in drivers {
+            let child = driver.child;
+            muscles.drive(child, move |time_s| driver.motion(time_s));
+        }
         let mut built = Self {
             file,
             world,
             skeleton,
             muscles,
             muscle_handles,
-            drivers,
             step: 0,
         };
-        built.give_hints(0.0);
         let (bodies, colliders) = (&mut built.world.bodies, &built.world.colliders);
         built
             .muscles
             .initialize(bodies, colliders)
             .map_err(|source| SceneError::Actuator { scene, source })?;
         Ok(built)
-    }
-
-    fn give_hints(&mut self, time_s: f64) {
-        let dt = self.file.time_step_s;
-        for d in &self.drivers {
-            let next = d.motion(time_s + dt).pose;
-            self.world.bodies[d.child].set_next_kinematic_position(next.to_rapier());
-            self.muscles.set_kinematic_hint(
-                d.child,
-                KinematicHint {
-                    now: d.motion(time_s),
-                    next_pose: Some(next),
-                },
-            );
-        }
     }
 
     /// The scene file.
@@ -1022,7 +1009,6 @@ impl Scene {
     /// needed).
     pub fn initialize_muscles(&mut self) -> Result<(), SceneError> {
         let t = self.time_s();
-        self.give_hints(t);
         self.muscles.set_time_s(t);
         self.muscles
             .initialize(&mut self.world.bodies, &self.world.colliders)
@@ -1032,27 +1018,22 @@ impl Scene {
             })
     }
 
-    /// One rigid step: driver poses and hints, muscle sub-steps and forces, the rigid step.
+    /// One rigid step: the muscles' sub-steps and loads (drivers' exact motion included), the
+    /// rigid step, the loads taken off and the driven links placed at their drivers' poses.
     pub fn step(&mut self) -> Result<(), SceneError> {
-        let t = self.time_s();
-        self.give_hints(t);
         // Time as n·dt, so that it does not drift by repeated addition.
+        let t = self.time_s();
         self.muscles.set_time_s(t);
         let (bodies, colliders) = (&mut self.world.bodies, &self.world.colliders);
         self.muscles
-            .step(bodies, colliders, self.file.time_step_s)
+            .begin_step(bodies, colliders, self.file.time_step_s)
             .map_err(|source| SceneError::Actuator {
                 scene: self.file.path.clone(),
                 source,
             })?;
         self.world.step();
+        self.muscles.end_step(&mut self.world.bodies);
         self.step += 1;
-        // Driven links sit exactly where their driver puts them.
-        let t = self.time_s();
-        for d in &self.drivers {
-            let pose = d.motion(t).pose.to_rapier();
-            self.world.bodies[d.child].set_position(pose, false);
-        }
         Ok(())
     }
 

@@ -7,7 +7,7 @@ use muscle::mat156::{Mat156, Mat156Params};
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{
     ActuatorError, BodyMotion, ControlSource, MuscleActuator, MusclePath, MuscleSet,
-    PathKinematics, PathPoint,
+    PathKinematics, PathPoint, SubStepping,
 };
 use rapier3d::math::glamx::glam::{DQuat, DVec3};
 use rapier3d::prelude::*;
@@ -91,10 +91,7 @@ fn free_bodies_momentum_drift(solver_iterations: usize) -> (f64, f64, f64) {
     let (p0, l0) = momentum(&world, &balls);
     let mut peak_tension: f64 = 0.0;
     for _ in 0..1000 {
-        muscles
-            .step(&mut world.bodies, &world.colliders, 1e-3)
-            .unwrap();
-        world.step();
+        muscles.step_world(&mut world).unwrap();
         peak_tension = peak_tension.max(muscles.get(h).unwrap().applied_tension_n());
     }
     let (p1, l1) = momentum(&world, &balls);
@@ -158,10 +155,7 @@ fn hanging_mass_settles_at_the_passive_force_length_equilibrium() {
         ControlSource::Constant(Control::Activation(0.0)),
     ));
     for _ in 0..8000 {
-        muscles
-            .step(&mut world.bodies, &world.colliders, 1e-3)
-            .unwrap();
-        world.step();
+        muscles.step_world(&mut world).unwrap();
     }
     let weight = mass_kg as f64 * 9.81_f32 as f64;
     let muscle = muscles.get(h).unwrap();
@@ -212,8 +206,9 @@ fn joint_torque_is_tension_times_moment_arm() {
         Box::new(mat156()),
         ControlSource::Constant(Control::Activation(1.0)),
     ));
+    // The loads are on the bodies between begin_step and end_step.
     muscles
-        .step(&mut bodies, &ColliderSet::new(), 1e-3)
+        .begin_step(&mut bodies, &ColliderSet::new(), 1e-3)
         .unwrap();
     let tension = muscles.get(h).unwrap().applied_tension_n();
     assert!(tension > 1.0);
@@ -375,8 +370,9 @@ fn bad_paths_are_errors() {
         Box::new(mat156()),
         ControlSource::Constant(Control::Activation(0.0)),
     ));
+    muscles.set_sub_stepping(SubStepping::Strict);
     let err = muscles
-        .step(&mut bodies, &ColliderSet::new(), 2.5e-4)
+        .begin_step(&mut bodies, &ColliderSet::new(), 2.5e-4)
         .unwrap_err();
     assert_eq!(
         err.to_string(),
@@ -386,7 +382,7 @@ fn bad_paths_are_errors() {
     // Moving the insertion onto the origin makes the segment vanish at run time.
     bodies[b].set_translation(Vector::new(-0.05, 0.0, 0.0), true);
     let err = muscles
-        .step(&mut bodies, &ColliderSet::new(), 1e-3)
+        .begin_step(&mut bodies, &ColliderSet::new(), 1e-3)
         .unwrap_err();
     assert!(err.to_string().contains("has zero length"), "{err}");
 }

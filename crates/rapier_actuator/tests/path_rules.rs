@@ -219,7 +219,7 @@ fn loads_deliver_the_muscle_power() {
         ControlSource::Constant(Control::Activation(1.0)),
     ));
     muscles
-        .step(&mut world.bodies, &world.colliders, 1e-3)
+        .begin_step(&mut world.bodies, &world.colliders, 1e-3)
         .unwrap();
     let actuator = muscles.get(handle).unwrap();
     let tension = actuator.applied_tension_n();

@@ -1,13 +1,14 @@
 //! A one-muscle rig (a fixed ground and a kinematically driven carriage, the muscle between
-//! them) stepped through `MuscleSet` at a 1 ms rigid step gives the force of the reference
-//! stepping (`musclebench simulate`) at every rigid step, for every model.
+//! them) stepped through `MuscleSet` at Rapier's `f32` 1 ms rigid step gives the force of the
+//! reference stepping (`musclebench simulate`) at every rigid step, for every model, to 1e-9 of
+//! the peak: the driver hands every sub-step its exact length.
 
 use muscle::params::ParameterFile;
 use muscle::stepping::{ControlKind, ReferenceStepping, Trajectory};
 use muscle::{ModelKind, ModelOptions, build_model};
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{
-    BodyMotion, ControlSource, KinematicHint, MuscleActuator, MusclePath, MuscleSet, PathPoint,
+    BodyMotion, ControlSource, MuscleActuator, MusclePath, MuscleSet, PathPoint,
 };
 use rapier3d::math::glamx::glam::DVec3;
 use rapier3d::prelude::*;
@@ -30,7 +31,7 @@ fn stretch_trial(initial_length_m: f64, kind: ControlKind) -> Trajectory {
     Trajectory::new(time, length, control, kind).unwrap()
 }
 
-fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
+fn rig_against_reference(kind: ModelKind, control_kind: ControlKind, rigid_dt: f32) {
     let file = ParameterFile::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../models/catsoleus/hl2002.toml"
@@ -42,9 +43,17 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
     let initial_length = initial_path_length(&file, kind);
     let trial = stretch_trial(initial_length, control_kind);
 
-    // Reference: the model's own step, a record every 1 ms.
-    let model_dt = reference_model.reference_time_step_s();
-    let every = (1e-3 / model_dt).round() as usize;
+    // Reference: the sub-step the set takes, by the rule of `SubStepping::Nearest` worked out
+    // here by hand: the reference step where the f32 rigid step is a whole multiple of it (to
+    // 1e-6), else the rigid step over ceil(dt/h); a record every rigid step.
+    let h = reference_model.reference_time_step_s();
+    let dt = f64::from(rigid_dt);
+    let ratio = dt / h;
+    let (model_dt, every) = if (ratio - ratio.round()).abs() <= 1e-6 * ratio.round() {
+        (h, ratio.round() as usize)
+    } else {
+        (dt / ratio.ceil(), ratio.ceil() as usize)
+    };
     let mut reference = Vec::new();
     ReferenceStepping::new(model_dt, every)
         .unwrap()
@@ -90,49 +99,38 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
             waveform: schedule,
         },
     ));
-    let rigid_dt = 1e-3;
-    let displacement = |t: f64| trial.path_length_m(t) - initial_length;
+    // The driver: the carriage's exact f64 motion, from the trial's own length history.
+    let history = trial.clone();
+    muscles.drive(carriage, move |t| {
+        let displacement = |t: f64| history.path_length_m(t) - initial_length;
+        let h = 1e-7;
+        let velocity = (displacement(t + h) - displacement(t - h)) / (2.0 * h);
+        BodyMotion::exact(
+            PoseF64::from_translation(DVec3::new(displacement(t), 0.0, 0.0)),
+            DVec3::new(velocity, 0.0, 0.0),
+            DVec3::ZERO,
+        )
+    });
     let steps = reference.len() - 1;
     let mut peak: f64 = 0.0;
     let mut worst: f64 = 0.0;
     for n in 0..steps {
-        let t = n as f64 * rigid_dt;
-        let t_next = (n + 1) as f64 * rigid_dt;
-        let now = PoseF64::from_translation(DVec3::new(displacement(t), 0.0, 0.0));
-        let next = PoseF64::from_translation(DVec3::new(displacement(t_next), 0.0, 0.0));
-        let velocity = DVec3::new(
-            (displacement(t_next) - displacement(t)) / rigid_dt,
-            0.0,
-            0.0,
-        );
-        bodies[carriage].set_next_kinematic_position(next.to_rapier());
-        muscles.set_kinematic_hint(
-            carriage,
-            KinematicHint {
-                now: BodyMotion::exact(now, velocity, DVec3::ZERO),
-                next_pose: Some(next),
-            },
-        );
-        muscles.step(&mut bodies, &colliders, rigid_dt).unwrap();
-        let rig_force = muscles
-            .get(h)
-            .unwrap()
-            .last_output()
-            .unwrap()
-            .force_n
-            .unwrap_or(0.0);
+        // A kinematic rig needs no rigid solver between the two calls.
+        muscles
+            .begin_step(&mut bodies, &colliders, rigid_dt)
+            .unwrap();
+        muscles.end_step(&mut bodies);
+        let rig_force = muscles[h].last_output().unwrap().force_n.unwrap_or(0.0);
         let reference_force = reference[n + 1].unwrap_or(0.0);
         peak = peak.max(reference_force.abs());
         worst = worst.max((rig_force - reference_force).abs());
-        // Pose the carriage where the driver put it (no rigid solver needed for a kinematic rig).
-        bodies[carriage].set_position(next.to_rapier(), false);
     }
     if std::env::var("SHOW_RIG").is_ok() {
-        eprintln!("{kind}: worst {worst} N, peak {peak} N");
+        eprintln!("{kind} at {rigid_dt} s: worst {worst} N, peak {peak} N");
     }
     assert!(peak > 10.0, "{kind}: the trial contracts ({peak} N)");
     assert!(
-        worst <= 1e-3 * peak,
+        worst <= 1e-9 * peak,
         "{kind}: worst difference {worst} N against a peak of {peak} N"
     );
 }
@@ -144,17 +142,27 @@ fn initial_path_length(file: &ParameterFile, kind: ModelKind) -> f64 {
         .unwrap()
 }
 
+/// Rapier's default step (1/60 s as an f32), its f32 1 ms (20 reference steps of the EHTM
+/// and VEXAT, 10 of MAT_156) and 1.23 ms (a step that is no whole multiple).
+const RIGID_STEPS: [f32; 3] = [1.0 / 60.0, 1e-3, 1.23e-3];
+
 #[test]
 fn mat156_rig_matches_simulate() {
-    rig_against_reference(ModelKind::Mat156, ControlKind::Excitation);
+    for dt in RIGID_STEPS {
+        rig_against_reference(ModelKind::Mat156, ControlKind::Excitation, dt);
+    }
 }
 
 #[test]
 fn ehtm_rig_matches_simulate() {
-    rig_against_reference(ModelKind::Ehtm, ControlKind::Excitation);
+    for dt in RIGID_STEPS {
+        rig_against_reference(ModelKind::Ehtm, ControlKind::Excitation, dt);
+    }
 }
 
 #[test]
 fn vexat_rig_matches_simulate() {
-    rig_against_reference(ModelKind::Vexat, ControlKind::Activation);
+    for dt in RIGID_STEPS {
+        rig_against_reference(ModelKind::Vexat, ControlKind::Activation, dt);
+    }
 }
