@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use muscle::{Control, ModelKind};
 use rapier_actuator::convert::{PoseF64, pose_to_f64};
 use rapier_actuator::coordinate::twist_angle;
-use rapier_actuator::{ControlSource, MuscleSet};
+use rapier_actuator::{ControlSource, MuscleSet, ValidityRecord};
 use rapier3d::dynamics::RigidBodyHandle;
 use rapier3d::geometry::ColliderHandle;
 use rapier3d::math::Vector;
@@ -116,6 +116,9 @@ pub struct RunResult {
     pub neck_reflex_onset_s: Option<f64>,
     /// Rigid steps taken.
     pub steps: usize,
+    /// The muscles whose model ran outside its documented range, with how and when first, in
+    /// the order of the muscle set.
+    pub validity: Vec<(String, ValidityRecord)>,
 }
 
 /// A run in progress.
@@ -729,6 +732,11 @@ impl HumanRun {
             worst_range_violation: self.worst_violation.clone(),
             neck_reflex_onset_s: self.controller.neck_reflex_onset_s(),
             steps: self.step,
+            validity: self
+                .muscles
+                .iter()
+                .filter_map(|(_, m)| m.validity().map(|v| (m.name().to_string(), *v)))
+                .collect(),
         }
     }
 

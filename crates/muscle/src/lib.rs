@@ -56,5 +56,5 @@ pub mod stepping;
 pub mod vexat;
 
 pub use error::{ModelError, ParamError, TrajectoryError};
-pub use model::{Control, MuscleInput, MuscleModel, MuscleOutput};
+pub use model::{Control, MuscleInput, MuscleModel, MuscleOutput, OutOfRange};
 pub use registry::{Initialization, ModelKind, ModelOptions, build_model};

@@ -73,6 +73,75 @@ pub struct MuscleOutput {
     pub activation: f64,
 }
 
+/// A way in which a model's last evaluation lay outside the range its equations are documented
+/// for (see [`MuscleModel::out_of_range`]). The force is still what the model's equations give
+/// there (curves extrapolated as the original implementations extrapolate them); the point is
+/// that the user is told.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum OutOfRange {
+    /// The fibre (CE) length lies below the active force-length curve's tabulated domain.
+    FibreShorterThanActiveCurve,
+    /// The fibre (CE) length lies above the active force-length curve's tabulated domain.
+    FibreLongerThanActiveCurve,
+    /// The fibre's strain rate lies outside the force-velocity curve's tabulated domain.
+    StrainRateOutsideForceVelocityCurve,
+    /// A rigid tendon longer than the path: the fibre length would be negative.
+    TendonLongerThanPath,
+    /// The path is shorter than the contractile element: the tendon is inverted (taken as
+    /// slack).
+    PathShorterThanFibre,
+    /// The tension along the path is negative: the muscle pushes.
+    NegativeTension,
+}
+
+impl OutOfRange {
+    /// Every kind, in the order of the enum.
+    pub const ALL: [Self; 6] = [
+        Self::FibreShorterThanActiveCurve,
+        Self::FibreLongerThanActiveCurve,
+        Self::StrainRateOutsideForceVelocityCurve,
+        Self::TendonLongerThanPath,
+        Self::PathShorterThanFibre,
+        Self::NegativeTension,
+    ];
+
+    /// Short snake-case name, for files and keys (`fibre_shorter_than_active_curve`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::FibreShorterThanActiveCurve => "fibre_shorter_than_active_curve",
+            Self::FibreLongerThanActiveCurve => "fibre_longer_than_active_curve",
+            Self::StrainRateOutsideForceVelocityCurve => "strain_rate_outside_force_velocity_curve",
+            Self::TendonLongerThanPath => "tendon_longer_than_path",
+            Self::PathShorterThanFibre => "path_shorter_than_fibre",
+            Self::NegativeTension => "negative_tension",
+        }
+    }
+
+    /// What it means, in words.
+    pub fn description(self) -> &'static str {
+        match self {
+            Self::FibreShorterThanActiveCurve => {
+                "fibre length below the active force-length curve's domain"
+            }
+            Self::FibreLongerThanActiveCurve => {
+                "fibre length above the active force-length curve's domain"
+            }
+            Self::StrainRateOutsideForceVelocityCurve => {
+                "strain rate outside the force-velocity curve's domain"
+            }
+            Self::TendonLongerThanPath => "rigid tendon longer than the path",
+            Self::PathShorterThanFibre => "path shorter than the contractile element",
+            Self::NegativeTension => "negative tension (the muscle pushes)",
+        }
+    }
+}
+
+impl std::fmt::Display for OutOfRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.description())
+    }
+}
+
 /// A muscle model: a path length, a lengthening velocity and a control in, a tension out.
 ///
 /// The trait is object safe, so a scene can hold `Box<dyn MuscleModel>` of any mix of models. A
@@ -107,6 +176,14 @@ pub trait MuscleModel: Send {
     /// Internal quantities of the last evaluation (element forces, normalised lengths, ...), for
     /// logging. Values are NaN where the last call did not compute them.
     fn diagnostics(&self) -> &[f64];
+
+    /// Whether the last evaluation lay outside the range the model's equations are documented
+    /// for, and how (the first applicable kind if several). Called after every step by the
+    /// muscle set, so it must be cheap. A negative returned force is caught by the caller
+    /// whatever this says. The default reports nothing: a model without a documented range.
+    fn out_of_range(&self) -> Option<OutOfRange> {
+        None
+    }
 }
 
 /// Checks the part of an input every model needs: finite time, finite positive path length,

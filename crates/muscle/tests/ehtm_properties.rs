@@ -223,10 +223,16 @@ fn an_inverted_tendon_is_slack() {
         let force = model.step(&input, dt).unwrap().force_n.unwrap();
         assert!(force.is_finite());
         assert!(force < 0.5 * f_max, "step {n}: {force} N");
-        if diagnostic(&model, "tendon_length_m") < 0.0 {
+        let inverted = diagnostic(&model, "tendon_length_m") < 0.0;
+        if inverted {
             inverted_steps += 1;
             assert_eq!(diagnostic(&model, "serial_elastic_force_n"), 0.0);
         }
+        // The model says so whenever its tendon is inverted, and only then.
+        assert_eq!(
+            model.out_of_range(),
+            inverted.then_some(muscle::OutOfRange::PathShorterThanFibre)
+        );
     }
     assert!(inverted_steps > 0, "the tendon should invert");
 }

@@ -363,6 +363,11 @@ pub fn summary_json(
             Value::String(r.worst_range_violation.1.clone()),
         );
         map.insert("neck_reflex_onset_s".into(), option(r.neck_reflex_onset_s));
+        if !r.validity.is_empty() {
+            let validity =
+                crate::validity::validity_json(r.validity.iter().map(|(n, v)| (n.as_str(), v)));
+            map.insert("validity".into(), Value::Object(validity));
+        }
         insert(&r.scene, r.model, r.control, map);
     }
     json!({

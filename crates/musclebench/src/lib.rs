@@ -5,7 +5,8 @@
 //! * [`input`]: reading and validating such a history from CSV;
 //! * [`scene`]: a scene file run headless, its probes written as CSV (`musclebench scene`);
 //! * [`run`]: the benchmark of the study (`musclebench run`);
-//! * [`human`]: the human-body sled and fall scenes (`musclebench human`).
+//! * [`human`]: the human-body sled and fall scenes (`musclebench human`);
+//! * [`validity`]: how the commands report muscles that left their model's range.
 //!
 //! ```no_run
 //! use musclebench::simulate::{SimulateOptions, simulate};
@@ -28,3 +29,4 @@ pub mod input;
 pub mod run;
 pub mod scene;
 pub mod simulate;
+pub mod validity;

@@ -220,6 +220,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 progress_bar: !quiet,
                 record,
             })?;
+            for r in &report.results {
+                let run = format!("{} {} {}", r.scene, r.model, r.control.name());
+                for (muscle, v) in &r.validity {
+                    eprintln!("{}", musclebench::validity::warning_line(&run, muscle, v));
+                }
+            }
             for f in &report.failed {
                 eprintln!(
                     "run failed: {} {} {}: {}",
@@ -322,6 +328,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 initialization: initialization(init),
             };
             let summary = run_scene(&file, &out, &options, record.as_deref(), |_, _| {})?;
+            for (muscle, v) in &summary.validity {
+                eprintln!(
+                    "{}",
+                    musclebench::validity::warning_line(&file.display().to_string(), muscle, v)
+                );
+            }
             if let Some(path) = &record {
                 println!("recording written to {}", path.display());
             }

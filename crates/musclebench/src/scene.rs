@@ -6,14 +6,16 @@
 //!   states), so a rig trial and a `simulate` run compare column by column;
 //! * `body_<link>.csv`: `time_s,x_m,y_m,z_m,qx,qy,qz,qw` (position of the link frame and its
 //!   orientation quaternion);
-//! * `joint_<name>.csv`: `time_s,coordinate_rad` or `time_s,coordinate_m`.
+//! * `joint_<name>.csv`: `time_s,coordinate_rad` or `time_s,coordinate_m`;
+//! * `summary.json`: `{"steps": n, "validity": {...}}`, the muscles whose model ran outside its
+//!   documented range (`validity.<muscle>.{steps_outside, first_time_s, kind}`, only those).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use muscle::ModelOptions;
 use rapier_actuator::skeleton::JointKind;
-use rapier_actuator::{Scene, SceneError, SceneFile};
+use rapier_actuator::{Scene, SceneError, SceneFile, ValidityRecord};
 
 /// What a finished scene run reports.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,6 +24,8 @@ pub struct SceneSummary {
     pub steps: usize,
     /// Files written.
     pub files: Vec<PathBuf>,
+    /// The muscles whose model ran outside its documented range, in the set's order.
+    pub validity: Vec<(String, ValidityRecord)>,
 }
 
 /// Why a scene run failed.
@@ -140,8 +144,26 @@ pub fn run_scene(
         file: out_dir.to_path_buf(),
         message: e.to_string(),
     })?;
+    let validity: Vec<(String, ValidityRecord)> = scene
+        .muscles()
+        .iter()
+        .filter_map(|(_, m)| m.validity().map(|v| (m.name().to_string(), *v)))
+        .collect();
+    let summary = serde_json::json!({
+        "steps": total,
+        "validity": crate::validity::validity_json(validity.iter().map(|(n, v)| (n.as_str(), v))),
+    });
+    let summary_table = Table {
+        file: out_dir.join("summary.json"),
+        text: serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n",
+    };
     let mut files = Vec::new();
-    for (_, table) in muscles.iter().chain(&bodies).chain(&joints) {
+    for (_, table) in muscles
+        .iter()
+        .chain(&bodies)
+        .chain(&joints)
+        .chain(std::iter::once(&(String::new(), summary_table)))
+    {
         std::fs::write(&table.file, &table.text).map_err(|e| SceneRunError::Output {
             file: table.file.clone(),
             message: e.to_string(),
@@ -151,6 +173,7 @@ pub fn run_scene(
     Ok(SceneSummary {
         steps: total,
         files,
+        validity,
     })
 }
 

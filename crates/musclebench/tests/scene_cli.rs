@@ -258,3 +258,60 @@ fn body_driver_moves_the_carriage_like_the_joint_driver() {
         "{err}"
     );
 }
+
+#[test]
+fn a_muscle_leaving_its_range_is_reported_once() {
+    // The MAT_156 rig shortened by 38 mm over 10 s: its stretch ratio λ = L / l_ref falls below
+    // the first abscissa of its active force-length table, 0.198847, where L = 0.198847 ×
+    // 0.0485957 m (HL2002 l_ref; ehtm_mat156.md §A.4), i.e. after a shortening of
+    // 0.0452658 − 0.198847 × 0.0485957 m, at t = that / 0.0038 m/s; the first 1e-4 s
+    // sub-step after it is the first one outside.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = broken_scene(dir.path(), |text| {
+        text.replace("to = 0.009", "to = -0.038")
+            .replace("start_s = 2.38", "start_s = 0.0")
+            .replace("end_s = 3.38", "end_s = 10.0")
+            .replace("duration_s = 13.38", "duration_s = 10.0")
+    });
+    let out = dir.path().join("out");
+    let (ok, _, err) = musclebench(&[
+        "scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let crossing_s: f64 = (0.0452658 - 0.198847 * 0.0485957) / 0.0038;
+    let first_s = (crossing_s / 1e-4).ceil() * 1e-4;
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let v = &summary["validity"]["soleus"];
+    assert_eq!(v["kind"], "fibre_shorter_than_active_curve", "{summary}");
+    let first = v["first_time_s"].as_f64().unwrap();
+    assert!((first - first_s).abs() < 1e-9, "{first} vs {first_s}");
+    // Every later sub-step to 10 s is outside: (10 − first) / 1e-4 + 1 of them.
+    let steps = v["steps_outside"].as_u64().unwrap();
+    assert_eq!(
+        steps,
+        ((10.0 - first_s) / 1e-4).round() as u64 + 1,
+        "{summary}"
+    );
+    let warnings: Vec<_> = err.lines().filter(|l| l.starts_with("warning:")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(warnings[0].contains("muscle `soleus`"), "{err}");
+
+    // The unchanged scene stays in range: an empty validity and no warning.
+    let scene = broken_scene(dir.path(), |text| text);
+    let out = dir.path().join("out_in_range");
+    let (ok, _, err) = musclebench(&[
+        "scene",
+        scene.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["validity"], serde_json::json!({}), "{summary}");
+    assert!(!err.contains("warning:"), "{err}");
+}

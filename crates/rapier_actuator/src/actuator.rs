@@ -1,6 +1,6 @@
 //! A muscle actuator: a path, a muscle model and its control source.
 
-use muscle::{MuscleInput, MuscleModel, MuscleOutput};
+use muscle::{MuscleInput, MuscleModel, MuscleOutput, OutOfRange};
 use rapier3d::dynamics::RigidBodyHandle;
 use rapier3d::math::glamx::glam::DVec3;
 
@@ -19,6 +19,19 @@ pub struct MuscleActuator {
     pub(crate) last_input: Option<MuscleInput>,
     pub(crate) last_output: Option<MuscleOutput>,
     pub(crate) applied_tension_n: f64,
+    pub(crate) validity: Option<ValidityRecord>,
+}
+
+/// How a muscle's model has left the range its equations are documented for (see
+/// [`muscle::MuscleModel::out_of_range`]; a negative tension counts for every model).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidityRecord {
+    /// The number of model evaluations (initialisation and sub-steps) outside the range.
+    pub steps_outside: u64,
+    /// The time of the first of them, s.
+    pub first_time_s: f64,
+    /// How the first of them was outside.
+    pub kind: OutOfRange,
 }
 
 impl MuscleActuator {
@@ -39,6 +52,7 @@ impl MuscleActuator {
             last_input: None,
             last_output: None,
             applied_tension_n: 0.0,
+            validity: None,
         }
     }
 
@@ -90,6 +104,33 @@ impl MuscleActuator {
     /// the start time).
     pub fn applied_tension_n(&self) -> f64 {
         self.applied_tension_n
+    }
+
+    /// Whether, since it started, the muscle's model has run outside the range its equations
+    /// are documented for: `None` while it never has.
+    pub fn validity(&self) -> Option<&ValidityRecord> {
+        self.validity.as_ref()
+    }
+
+    /// Counts the model's last evaluation, at `time_s`, if it lay outside its range.
+    pub(crate) fn check_range(&mut self, time_s: f64) {
+        let pushes = self
+            .last_output
+            .and_then(|o| o.force_n)
+            .is_some_and(|f| f < 0.0);
+        let outside = if pushes {
+            Some(OutOfRange::NegativeTension)
+        } else {
+            self.model.out_of_range()
+        };
+        if let Some(kind) = outside {
+            let record = self.validity.get_or_insert(ValidityRecord {
+                steps_outside: 0,
+                first_time_s: time_s,
+                kind,
+            });
+            record.steps_outside += 1;
+        }
     }
 
     /// The force the muscle exerts at each point on its path during the last rigid step, in

@@ -83,7 +83,7 @@ pub mod set;
 pub mod skeleton;
 pub mod waveform;
 
-pub use actuator::{MuscleActuator, PointForce};
+pub use actuator::{MuscleActuator, PointForce, ValidityRecord};
 pub use control::ControlSource;
 pub use coordinate::{CoordinateKind, CoordinateTable, PathCoordinate, ZxyAngle};
 pub use error::ActuatorError;

@@ -5,7 +5,8 @@
 //! strip through its path points under `world/muscles/<name>` coloured from blue (slack) to red
 //! (at or above the force scale), and the muscle scalars as time series under
 //! `plots/<name>/{force_n,length_m,velocity_m_per_s,activation}` (or, for many muscles,
-//! `plots/muscles/<series>` with one series per muscle).
+//! `plots/muscles/<series>` with one series per muscle); a warning on `events/validity` the first
+//! time a muscle's model runs outside its documented range.
 
 use std::path::Path;
 
@@ -63,6 +64,8 @@ pub struct SceneRecorder {
     stream: rerun::RecordingStream,
     force_scale_n: f64,
     combined_plots: bool,
+    /// The muscles whose leaving their model's range is already on `events/validity`.
+    reported_out_of_range: std::cell::RefCell<Vec<crate::set::MuscleHandle>>,
 }
 
 /// The muscle series of a recording, in the order they are logged.
@@ -86,6 +89,7 @@ impl SceneRecorder {
             stream,
             force_scale_n: DEFAULT_FORCE_SCALE_N,
             combined_plots: false,
+            reported_out_of_range: Default::default(),
         };
         recorder.log_static(scene)?;
         Ok(recorder)
@@ -105,20 +109,7 @@ impl SceneRecorder {
             stream,
             force_scale_n: DEFAULT_FORCE_SCALE_N,
             combined_plots: true,
-        };
-        recorder.log_static(scene)?;
-        Ok(recorder)
-    }
-
-    /// A recording into an existing stream (e.g. an in-memory one in tests).
-    pub fn with_stream(
-        stream: rerun::RecordingStream,
-        scene: RecordView<'_>,
-    ) -> Result<Self, RecordError> {
-        let recorder = Self {
-            stream,
-            force_scale_n: DEFAULT_FORCE_SCALE_N,
-            combined_plots: false,
+            reported_out_of_range: Default::default(),
         };
         recorder.log_static(scene)?;
         Ok(recorder)
@@ -327,6 +318,7 @@ impl SceneRecorder {
                 )?;
             }
         }
+        self.log_validity(scene)?;
         if self.combined_plots {
             rec.log(
                 "world/muscles",
@@ -342,6 +334,32 @@ impl SceneRecorder {
                     &rerun::Scalars::new(values),
                 )?;
             }
+        }
+        Ok(())
+    }
+
+    /// Logs on `events/validity` (a warning of the text log) each muscle the first time it is
+    /// seen outside its model's documented range.
+    fn log_validity(&self, scene: RecordView<'_>) -> Result<(), RecordError> {
+        let mut reported = self.reported_out_of_range.borrow_mut();
+        for (handle, actuator) in scene.muscles.iter() {
+            let Some(validity) = actuator.validity() else {
+                continue;
+            };
+            if reported.contains(&handle) {
+                continue;
+            }
+            reported.push(handle);
+            self.stream.log(
+                "events/validity",
+                &rerun::TextLog::new(format!(
+                    "{}: {} from t = {} s",
+                    actuator.name(),
+                    validity.kind,
+                    validity.first_time_s
+                ))
+                .with_level(rerun::TextLogLevel::WARN),
+            )?;
         }
         Ok(())
     }

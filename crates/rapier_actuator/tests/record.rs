@@ -57,6 +57,45 @@ fn recording_reads_back() {
         .collect::<Vec<_>>()
         .join(" ");
     assert!(shape.contains("Boxes3D"), "collider shape logged: {shape}");
+    // The muscle stays in its range: no validity event.
+    assert_eq!(count("/events/validity"), 0, "{rows:?}");
+}
+
+#[test]
+fn a_muscle_leaving_its_range_is_an_event() {
+    let mut file = SceneFile::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml"
+    ))
+    .unwrap();
+    // Shortened to λ = (0.0452658 − 0.04) / 0.0485957 = 0.108 < 0.198847 within 0.1 s.
+    file.drivers[0].waveform = rapier_actuator::Waveform::Ramp {
+        from: 0.0,
+        to: -0.04,
+        start_s: 0.0,
+        end_s: 0.1,
+    };
+    let mut scene = Scene::build(file, &ModelOptions::default()).unwrap();
+    let dir = tempfile_dir();
+    let path = dir.join("short.rrd");
+    let recorder = SceneRecorder::to_file(&path, scene.view()).unwrap();
+    for _ in 0..150 {
+        scene.step().unwrap();
+        recorder.record(scene.view()).unwrap();
+    }
+    recorder.finish().unwrap();
+    let reader = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
+    let mut rows = 0;
+    for message in re_log_encoding::DecoderApp::decode_eager(reader).unwrap() {
+        if let re_log_types::LogMsg::ArrowMsg(_, arrow) = message.unwrap() {
+            let chunk = re_chunk::Chunk::from_arrow_msg(&arrow).unwrap();
+            if chunk.entity_path().to_string() == "/events/validity" {
+                rows += chunk.num_rows();
+            }
+        }
+    }
+    // Logged once, when first seen.
+    assert_eq!(rows, 1);
 }
 
 /// A fresh directory under the target directory (no tempfile dependency here).

@@ -433,3 +433,81 @@ fn point_forces_are_readable_after_initialisation() {
     assert_eq!(forces[1].body, pulley);
     assert!((forces[2].point_m - DVec3::new(0.06, 0.0, 0.0)).length() < 1e-9);
 }
+
+/// A model that pushes: a constant −1 N, for the set's own check of the tension's sign.
+struct Pushing;
+
+impl MuscleModel for Pushing {
+    fn name(&self) -> &'static str {
+        "pushing"
+    }
+    fn reference_time_step_s(&self) -> f64 {
+        1e-4
+    }
+    fn initialize(
+        &mut self,
+        _: &muscle::MuscleInput,
+    ) -> Result<muscle::MuscleOutput, muscle::ModelError> {
+        Ok(muscle::MuscleOutput {
+            force_n: Some(1.0),
+            activation: 0.0,
+        })
+    }
+    fn step(
+        &mut self,
+        input: &muscle::MuscleInput,
+        _: f64,
+    ) -> Result<muscle::MuscleOutput, muscle::ModelError> {
+        // Pulls until 5 ms, then pushes.
+        let force = if input.time_s < 5e-3 - 1e-12 {
+            1.0
+        } else {
+            -1.0
+        };
+        Ok(muscle::MuscleOutput {
+            force_n: Some(force),
+            activation: 0.0,
+        })
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        &[]
+    }
+    fn state(&self) -> &[f64] {
+        &[]
+    }
+    fn diagnostic_names(&self) -> &'static [&'static str] {
+        &[]
+    }
+    fn diagnostics(&self) -> &[f64] {
+        &[]
+    }
+}
+
+#[test]
+fn leaving_the_range_is_counted_per_muscle() {
+    let (mut world, mut muscles, _) = arm();
+    world.integration_parameters.dt = 1e-3;
+    let flexor = muscles.iter().next().unwrap().0;
+    let path = muscles[flexor].path().clone();
+    let pushing = muscles.insert(MuscleActuator::new(
+        "pushing",
+        path,
+        Box::new(Pushing),
+        ControlSource::Constant(Control::Activation(0.0)),
+    ));
+    for _ in 0..10 {
+        muscles.step_world(&mut world).unwrap();
+    }
+    // 10 rigid steps of 10 sub-steps at t = 0.1 ms ... 10 ms: the pushes are those at 5 ms and
+    // later, 51 of them, the first at 5 ms.
+    let record = muscles[pushing].validity().expect("the muscle pushed");
+    assert_eq!(record.kind, muscle::OutOfRange::NegativeTension);
+    assert_eq!(record.steps_outside, 51);
+    assert!(
+        (record.first_time_s - 5e-3).abs() < 1e-12,
+        "{}",
+        record.first_time_s
+    );
+    // The flexor (λ ≈ 1.0, slow) stays in its range.
+    assert_eq!(muscles[flexor].validity(), None);
+}

@@ -7,7 +7,7 @@ use super::init::equilibrium_contractile_length_m;
 use super::params::{DerivedConstants, EhtmParams};
 use crate::error::ModelError;
 use crate::model::{
-    Control, MuscleInput, MuscleModel, MuscleOutput, ensure_finite, validate_input,
+    Control, MuscleInput, MuscleModel, MuscleOutput, OutOfRange, ensure_finite, validate_input,
     validate_time_step,
 };
 
@@ -252,6 +252,13 @@ impl MuscleModel for Ehtm {
 
     fn diagnostic_names(&self) -> &'static [&'static str] {
         DIAGNOSTIC_NAMES
+    }
+
+    /// The path against the contractile element: a path shorter than `l_CE` inverts the tendon
+    /// (umat41 v2.0 takes it as slack, `ehtm_mat156.md` §B.3, §B.7). The EHTM's element laws
+    /// are defined for every positive length, so there is no curve domain to leave.
+    fn out_of_range(&self) -> Option<OutOfRange> {
+        (self.diagnostics[0] < 0.0).then_some(OutOfRange::PathShorterThanFibre)
     }
 
     fn diagnostics(&self) -> &[f64] {

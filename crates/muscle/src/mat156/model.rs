@@ -2,9 +2,10 @@
 
 use super::activation::ActivationFilter;
 use super::params::Mat156Params;
+use crate::curves::LinearCurve;
 use crate::error::ModelError;
 use crate::model::{
-    Control, MuscleInput, MuscleModel, MuscleOutput, ensure_finite, validate_input,
+    Control, MuscleInput, MuscleModel, MuscleOutput, OutOfRange, ensure_finite, validate_input,
     validate_time_step,
 };
 
@@ -160,5 +161,29 @@ impl MuscleModel for Mat156 {
 
     fn diagnostics(&self) -> &[f64] {
         &self.diagnostics
+    }
+
+    /// The stretch ratio λ against 0 (a rigid tendon longer than the path) and the active
+    /// force-length table's abscissae, and the normalised strain rate against the
+    /// force-velocity table's (`ehtm_mat156.md` §A.4: LS-DYNA extrapolates beyond them).
+    fn out_of_range(&self) -> Option<OutOfRange> {
+        let [stretch_ratio, strain_rate, ..] = self.diagnostics;
+        let span = |curve: &LinearCurve| {
+            let x = curve.x();
+            (x[0], x[x.len() - 1])
+        };
+        let (short, long) = span(&self.params.active_force_length);
+        let (slowest, fastest) = span(&self.params.force_velocity);
+        if stretch_ratio < 0.0 {
+            Some(OutOfRange::TendonLongerThanPath)
+        } else if stretch_ratio < short {
+            Some(OutOfRange::FibreShorterThanActiveCurve)
+        } else if stretch_ratio > long {
+            Some(OutOfRange::FibreLongerThanActiveCurve)
+        } else if !(slowest..=fastest).contains(&strain_rate) {
+            Some(OutOfRange::StrainRateOutsideForceVelocityCurve)
+        } else {
+            None
+        }
     }
 }

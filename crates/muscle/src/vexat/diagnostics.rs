@@ -123,3 +123,24 @@ diagnostics! {
 
 /// Number of diagnostic quantities.
 pub const DIAGNOSTIC_COUNT: usize = DIAGNOSTIC_NAMES.len();
+
+/// The position of `name` in [`DIAGNOSTIC_NAMES`], found at compile time (a name that is not
+/// there stops the build).
+pub const fn diagnostic_index(name: &str) -> usize {
+    let mut i = 0;
+    while i < DIAGNOSTIC_NAMES.len() {
+        let candidate = DIAGNOSTIC_NAMES[i].as_bytes();
+        let wanted = name.as_bytes();
+        if candidate.len() == wanted.len() {
+            let mut k = 0;
+            while k < wanted.len() && candidate[k] == wanted[k] {
+                k += 1;
+            }
+            if k == wanted.len() {
+                return i;
+            }
+        }
+        i += 1;
+    }
+    panic!("no such VEXAT diagnostic")
+}

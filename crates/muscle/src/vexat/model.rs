@@ -2,14 +2,18 @@
 //! §6.3 (two initialisation calls, then dynamics calls) and the forward-Euler update of §4.12.
 
 use super::derived::VexatConstants;
-use super::diagnostics::{DIAGNOSTIC_COUNT, DIAGNOSTIC_NAMES, Diagnostics};
+use super::diagnostics::{DIAGNOSTIC_COUNT, DIAGNOSTIC_NAMES, Diagnostics, diagnostic_index};
 use super::dynamics::{Derivatives, States, control_signals, evaluate};
 use super::init::{InitializationRules, RememberedCandidates, initial_states};
 use super::params::VexatParams;
 use crate::error::{ModelError, ParamError};
 use crate::model::{
-    MuscleInput, MuscleModel, MuscleOutput, ensure_finite, validate_input, validate_time_step,
+    MuscleInput, MuscleModel, MuscleOutput, OutOfRange, ensure_finite, validate_input,
+    validate_time_step,
 };
+
+/// Where the filament overlap length `laN` is among the diagnostics.
+const OVERLAP_LENGTH: usize = diagnostic_index("overlap_length_norm");
 use crate::params::ParameterFile;
 use crate::registry::Initialization;
 
@@ -257,5 +261,20 @@ impl MuscleModel for Vexat {
 
     fn diagnostics(&self) -> &[f64] {
         &self.diagnostics
+    }
+
+    /// The argument of the active force-length curve, `laNXeAdj = laN + 2/kXOptIsoNN` (§4.4),
+    /// against the curve's domain (beyond it the Bézier curve is extrapolated linearly, §3.2).
+    /// The initialisation calls compute no force and report nothing (their `laN` is NaN).
+    fn out_of_range(&self) -> Option<OutOfRange> {
+        let overlap = self.diagnostics[OVERLAP_LENGTH] + 2.0 / self.params.crossbridge_stiffness_nn;
+        let [short, long] = self.params.curves.active_force_length.domain();
+        if overlap < short {
+            Some(OutOfRange::FibreShorterThanActiveCurve)
+        } else if overlap > long {
+            Some(OutOfRange::FibreLongerThanActiveCurve)
+        } else {
+            None
+        }
     }
 }

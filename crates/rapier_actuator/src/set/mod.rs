@@ -125,6 +125,14 @@
 //! force error is `O(dt)` where the path accelerates; under kinematic drivers the path input is
 //! exact and the muscle sees precisely the input `simulate` gives it.
 //!
+//! # Validity
+//!
+//! After every model evaluation the set asks the model whether it ran outside the range its
+//! equations are documented for ([`muscle::MuscleModel::out_of_range`]: a fibre length beyond
+//! the active force-length curve's domain, a rigid tendon longer than the path, ...) and
+//! checks the tension's sign; [`MuscleActuator::validity`] counts the evaluations outside and
+//! keeps the first time and kind. Nothing is clamped or changed: the user is told.
+//!
 //! # Precision
 //!
 //! Rapier stores poses in `f32`: a coordinate near 0.1 m resolves to about 7e-9 m, so a path
@@ -339,6 +347,7 @@ impl MuscleSet {
             actuator.last_output = Some(output);
             actuator.applied_tension_n = output.force_n.unwrap_or(0.0);
             actuator.initialized = true;
+            actuator.check_range(time_s);
         }
         Ok(())
     }
@@ -475,10 +484,9 @@ fn advance_muscle(
         drivers,
         bodies,
     } = *context;
-    let name = &actuator.name;
     actuator
         .path
-        .evaluate(name, time_s, &mut actuator.kinematics, |h| {
+        .evaluate(&actuator.name, time_s, &mut actuator.kinematics, |h| {
             drivers.motion(h, time_s, bodies)
         })?;
     let length = actuator.kinematics.length_m;
@@ -494,9 +502,11 @@ fn advance_muscle(
     for k in 1..=n {
         let sub_time_s = time_s + k as f64 * sub_steps.step_s;
         let sub_length = if driven {
-            actuator.path.evaluate(name, sub_time_s, scratch, |h| {
-                drivers.motion(h, sub_time_s, bodies)
-            })?;
+            actuator
+                .path
+                .evaluate(&actuator.name, sub_time_s, scratch, |h| {
+                    drivers.motion(h, sub_time_s, bodies)
+                })?;
             scratch.length_m
         } else {
             length + (predicted_end - length) * (k as f64 / n as f64)
@@ -515,6 +525,7 @@ fn advance_muscle(
         sum += output.force_n.unwrap_or(0.0);
         actuator.last_input = Some(input);
         actuator.last_output = Some(output);
+        actuator.check_range(sub_time_s);
     }
     actuator.applied_tension_n = sum / n as f64;
     Ok(())
