@@ -54,17 +54,18 @@ pub mod model_file;
 pub mod model_params;
 pub mod muscle_set;
 pub mod params_sheet;
+pub mod provenance;
 pub mod scale;
 pub mod sheet;
 pub mod urdf;
 
 pub use generate::{
-    BodySize, GenerateError, GeneratedFiles, ModelFiles, Provenance, ScaledBody, generate,
-    generate_models,
+    GenerateError, GeneratedFiles, ModelFiles, ScaledBody, generate, generate_models,
 };
 pub use joint_set::JointSet;
 pub use model_params::{HumanMuscle, ModelParamsError};
 pub use muscle_set::{MusclePoint, MuscleSet};
 pub use params_sheet::ParamsSheet;
+pub use provenance::{BodySize, Provenance};
 pub use scale::{ScaleError, ScaleFactors, scale};
 pub use sheet::{Sheet, SheetError};

@@ -14,7 +14,7 @@
 
 use std::fmt::Write as _;
 
-use crate::generate::Provenance;
+use crate::provenance::Provenance;
 use crate::sheet::{CapsuleAxis, CollisionShape, Joint, Segment, Sheet};
 
 /// The URDF robot name.

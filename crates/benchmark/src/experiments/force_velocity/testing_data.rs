@@ -18,9 +18,6 @@ pub const JOYCE_RACK_VMAX_MM_PER_S: f64 = 186.42;
 /// Joyce & Rack (1969) forces are divided by the 35/s force at zero velocity, kg.
 pub const JOYCE_RACK_ISOMETRIC_35_KG: f64 = 2.0571;
 
-/// Joyce & Rack (1969) 4/s isometric force, kg (the `f_iso` of its Hill fit).
-pub const JOYCE_RACK_ISOMETRIC_4_KG: f64 = 0.443436;
-
 /// The sub-maximal maximum shortening velocity of Joyce & Rack (1969), 4/s over 35/s, as the
 /// benchmark's plot hard-codes it (§2.6).
 pub const JOYCE_RACK_SUBMAX_VMAX_FRACTION: f64 = -0.4959;
