@@ -151,6 +151,14 @@ pub enum ModelError {
         /// Time of the step, s.
         time_s: f64,
     },
+    /// A kind of control the model cannot take (force control for MAT_156 or the EHTM).
+    #[error("{model}: cannot take a {control} control (only VEXAT takes force control)")]
+    UnsupportedControl {
+        /// The model's name.
+        model: &'static str,
+        /// The control's kind ([`crate::Control::kind_name`]).
+        control: &'static str,
+    },
     /// `step` was called before `initialize`.
     #[error("{model}: step called before initialize")]
     NotInitialized {

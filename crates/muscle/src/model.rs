@@ -36,13 +36,26 @@ pub enum Control {
     Activation(f64),
     /// The neural excitation, in `[0, 1]`: it passes through the model's activation dynamics.
     Excitation(f64),
+    /// The force of the path itself, N (finite): the model returns it as its output and
+    /// integrates its states passively (VEXAT's `ctrlType = 2`, `vexat.md` §1.3). Models
+    /// without force control return [`ModelError::UnsupportedControl`].
+    Force(f64),
 }
 
 impl Control {
-    /// The signal's value, whichever kind it is.
+    /// The signal's value, whichever kind it is (N for a force).
     pub fn value(self) -> f64 {
         match self {
-            Self::Activation(v) | Self::Excitation(v) => v,
+            Self::Activation(v) | Self::Excitation(v) | Self::Force(v) => v,
+        }
+    }
+
+    /// The kind's name, for messages: `activation`, `excitation` or `force`.
+    pub fn kind_name(self) -> &'static str {
+        match self {
+            Self::Activation(_) => "activation",
+            Self::Excitation(_) => "excitation",
+            Self::Force(_) => "force",
         }
     }
 }
@@ -110,7 +123,7 @@ pub trait MuscleModel: Send {
 }
 
 /// Checks the part of an input every model needs: finite time, finite positive path length,
-/// finite velocity and a control in `[0, 1]`.
+/// finite velocity, and an activation or excitation in `[0, 1]` or a finite force.
 pub fn validate_input(model: &'static str, input: &MuscleInput) -> Result<(), ModelError> {
     let invalid = |quantity, value, reason| ModelError::InvalidInput {
         model,
@@ -136,11 +149,13 @@ pub fn validate_input(model: &'static str, input: &MuscleInput) -> Result<(), Mo
             "not finite",
         ));
     }
-    let control = input.control.value();
-    if !(0.0..=1.0).contains(&control) {
-        return Err(invalid("control", control, "must lie in [0, 1]"));
+    match input.control {
+        Control::Activation(u) | Control::Excitation(u) if !(0.0..=1.0).contains(&u) => {
+            Err(invalid("control", u, "must lie in [0, 1]"))
+        }
+        Control::Force(f) if !f.is_finite() => Err(invalid("control", f, "not finite")),
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 /// Checks a time step: finite and positive.

@@ -200,6 +200,12 @@ impl MuscleModel for Ehtm {
         let activation = match input.control {
             Control::Excitation(_) => self.params.activation_dynamics.minimum_activation(),
             Control::Activation(a) => a,
+            Control::Force(_) => {
+                return Err(ModelError::UnsupportedControl {
+                    model: NAME,
+                    control: input.control.kind_name(),
+                });
+            }
         };
         let length = equilibrium_contractile_length_m(
             &self.params,
@@ -228,6 +234,12 @@ impl MuscleModel for Ehtm {
                 let calcium = law.advance_calcium(self.calcium, s, dt_s);
                 let normalized = length / self.params.optimal_fibre_length_along_tendon_m;
                 (law.activation(calcium, normalized), calcium)
+            }
+            (Control::Force(_), _) => {
+                return Err(ModelError::UnsupportedControl {
+                    model: NAME,
+                    control: input.control.kind_name(),
+                });
             }
         };
         self.evaluate(

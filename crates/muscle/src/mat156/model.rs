@@ -90,6 +90,12 @@ impl Mat156 {
         let activation = match input.control {
             Control::Excitation(u) => self.filter.update(&p.activation_filter, u, dt_s),
             Control::Activation(a) => a,
+            Control::Force(_) => {
+                return Err(ModelError::UnsupportedControl {
+                    model: NAME,
+                    control: input.control.kind_name(),
+                });
+            }
         };
         let l_ref = p.optimal_length_along_tendon_m;
         let stretch_ratio = (input.path_length_m - p.rigid_tendon_length_m) / l_ref;

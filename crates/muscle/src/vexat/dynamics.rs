@@ -76,9 +76,11 @@ impl States {
 }
 
 /// Excitation and activation of a call, `vexat.md` §4.1: up to `ctrlOnTime` both are the
-/// default excitation; afterwards an [`Control::Activation`] sets both (ctrlType 1) and an
-/// [`Control::Excitation`] sets `e` while `a` is the activation state (ctrlType 0). Both are
-/// clamped to `[0, 1]`. Returns `(e, a)`.
+/// default excitation; afterwards an [`Control::Activation`] sets both (ctrlType 1), an
+/// [`Control::Excitation`] sets `e` while `a` is the activation state (ctrlType 0), and a
+/// [`Control::Force`] sets both to 0 (ctrlType 2: the states are integrated passively). Both
+/// are clamped to `[0, 1]`. Returns `(e, a)`. (The reflex of ctrlType 3 reaches this function
+/// as the excitation it computed, [`super::Vexat::with_reflex`].)
 #[inline]
 pub fn control_signals(
     params: &VexatParams,
@@ -92,9 +94,23 @@ pub fn control_signals(
         match control {
             Control::Activation(u) => (u, u),
             Control::Excitation(u) => (u, activation_state),
+            Control::Force(_) => (0.0, 0.0),
         }
     };
     (e.clamp(0.0, 1.0), a.clamp(0.0, 1.0))
+}
+
+/// The output force of a force-controlled call (`ctrlType = 2`, `vexat.md` §1.3, §4.8), N: the
+/// force of a [`Control::Force`] after `ctrlOnTime`, and 0 up to it (§4.1 sets `ctrlForce` only
+/// in its branch after `ctrlOnTime`; the source starts every call with `ctrlForce = 0`).
+/// `None` for the other controls, whose output is the tendon force.
+#[inline]
+pub fn control_force(params: &VexatParams, time_s: f64, control: Control) -> Option<f64> {
+    match control {
+        Control::Force(f) if time_s > params.control_onset_time_s => Some(f),
+        Control::Force(_) => Some(0.0),
+        Control::Activation(_) | Control::Excitation(_) => None,
+    }
 }
 
 /// `aDot`, 1/s: first-order activation dynamics (Millard et al. 2013), `vexat.md` §4.9.
@@ -123,7 +139,8 @@ pub fn titin_bond_activation(params: &VexatParams, c: &VexatConstants, activatio
 /// The result of one dynamics call.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CallOutput {
-    /// `F = ftN·fceOptIso`, N: the tendon force along the path.
+    /// `F = ftN·fceOptIso`, N: the tendon force along the path; with a [`Control::Force`]
+    /// the force of [`control_force`] instead.
     pub force_n: f64,
     /// The state derivatives for the Euler update.
     pub derivatives: Derivatives,
@@ -132,7 +149,8 @@ pub struct CallOutput {
 }
 
 /// One dynamics call, `vexat.md` §4.1–4.13, with the inputs of §1.1 (`t`, `lp`, `vp`, and
-/// the control as an activation, `ctrlType = 1`, or an excitation, `ctrlType = 0`).
+/// the control as an activation, `ctrlType = 1`, an excitation, `ctrlType = 0`, or a force,
+/// `ctrlType = 2`).
 ///
 /// `states` enters as the states of this time; the call writes back what the Fortran writes
 /// back before its Euler update: the control activation (§4.1), the rigid-tendon CE length
@@ -257,7 +275,8 @@ pub fn evaluate(
     }
     let ft_beta_n = beta_t_nn * vt_n;
     let ft_n = ft_fcn_n + ft_beta_n;
-    let force_n = ft_n * p.max_isometric_force_n;
+    let force_n =
+        control_force(p, input.time_s, input.control).unwrap_or(ft_n * p.max_isometric_force_n);
 
     // §4.9 activation dynamics.
     let a_dot = activation_rate(p, e, a);

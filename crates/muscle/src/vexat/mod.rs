@@ -60,8 +60,13 @@
 //!
 //! The card values are the `[vexat]` table of a parameter file ([`VexatParams`]); it names a
 //! curve file (`models/vexat/curves_<animal>.toml`, [`VexatCurves`]) with every Bézier curve.
-//! The reflex controller of `ctrlType = 3` (§7.13) and the force control of `ctrlType = 2`
-//! are not implemented.
+//!
+//! # Control
+//!
+//! The [`crate::Control`] of each input is `ctrlType` 0 (excitation), 1 (activation) or 2
+//! (force); [`Vexat::with_reflex`] gives the muscle the delayed stretch reflex of
+//! `ctrlType = 3` (§7.13: [`DelayRingBuffer`], [`reflex_excitation`]), with the card's `ctlDelay` and
+//! `ctlThrsh` ([`ReflexSettings::from_card`]).
 
 mod curves;
 mod derived;
@@ -70,6 +75,7 @@ mod dynamics;
 mod init;
 mod model;
 mod params;
+mod reflex;
 
 pub use curves::{Animal, TitinCurvePair, VexatCurves};
 pub use derived::{
@@ -78,9 +84,13 @@ pub use derived::{
 };
 pub use diagnostics::{DIAGNOSTIC_COUNT, DIAGNOSTIC_NAMES, Diagnostics};
 pub use dynamics::{
-    CallOutput, Derivatives, States, activation_rate, control_signals, evaluate,
+    CallOutput, Derivatives, States, activation_rate, control_force, control_signals, evaluate,
     titin_bond_activation,
 };
 pub use init::{InitializationRules, LengthCandidate, RememberedCandidates, initial_states};
 pub use model::{STATE_NAMES, Vexat};
 pub use params::{LsDynaCardFields, VexatParams};
+pub use reflex::{
+    DelayRingBuffer, HISTORY_VARIABLE_COUNT, RING_BUFFER_FIRST_HISTORY_VARIABLE, RING_BUFFER_LEN,
+    ReflexSettings, reflex_excitation,
+};

@@ -115,14 +115,16 @@ pub struct VexatParams {
     pub attachment_damping_per_s2: f64,
     /// `betaNumN` (card `dtNumN`), `cm(27)`, s: small numerical damping of CE and tendon.
     pub numerical_damping_s: f64,
-    /// The card values this implementation does not use.
+    /// The remaining card values: input routing, output files, and the reflex's delay and
+    /// threshold (read only by [`super::ReflexSettings::from_card`]).
     pub card_only: LsDynaCardFields,
 }
 
-/// Card values kept for completeness that play no part in this implementation: the deck's
-/// input routing (here the [`crate::Control`] of each input says what the control is), its
-/// output files, and the reflex controller of `ctrlType = 3` (`vexat.md` §7.13, not
-/// implemented).
+/// Card values outside the model's equations: the deck's input routing (here the
+/// [`crate::Control`] of each input says what the control is, and `ctlType` is not read), its
+/// output files (not written), and the delay and threshold of the reflex controller of
+/// `ctrlType = 3` (`vexat.md` §7.13), which [`super::ReflexSettings::from_card`] reads for
+/// [`super::Vexat::with_reflex`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LsDynaCardFields {
     /// `stimId`, `cm(1)`: load-curve id of the control input.
