@@ -55,6 +55,15 @@ impl MuscleActuator {
         self.model.as_ref()
     }
 
+    /// Replaces the model. The new model starts at the next step (it is initialised there, as
+    /// the model of a new muscle is); the last input and output are forgotten.
+    pub fn set_model(&mut self, model: Box<dyn MuscleModel>) {
+        self.model = model;
+        self.initialized = false;
+        self.last_input = None;
+        self.last_output = None;
+    }
+
     /// The control source.
     pub fn control(&self) -> &ControlSource {
         &self.control
