@@ -678,8 +678,9 @@ fn write_vexat(doc: &mut Document, muscle: &HumanMuscle, params: &ParamsSheet) {
     doc.table(
         "vexat.card_only",
         &[
-            "Card values this implementation keeps but does not use: the deck's input routing and output,",
-            "and the reflex controller of ctrlType 3 (not implemented). The human set gives only ctrlType.",
+            "Card values outside the model's equations: the deck's input routing and output (not used),",
+            "and the delay and threshold of the reflex of ctrlType 3 (control mode umat43-reflex).",
+            "The human set gives only ctrlType.",
         ],
     );
     doc.integer(
@@ -699,12 +700,12 @@ fn write_vexat(doc: &mut Document, muscle: &HumanMuscle, params: &ParamsSheet) {
     doc.number(
         "reflex_delay_s",
         0.025,
-        "choice: cm(30) ctlDelay, the cat card literal (ctrlType 3 only, not implemented)",
+        "choice: cm(30) ctlDelay, the cat card literal (ctrlType 3 only: umat43-reflex)",
     );
     doc.number(
         "reflex_threshold",
         0.075,
-        "choice: cm(31) ctlThrsh, the cat card literal (ctrlType 3 only, not implemented)",
+        "choice: cm(31) ctlThrsh, the cat card literal (ctrlType 3 only: umat43-reflex)",
     );
     doc.integer(
         "output_level",
