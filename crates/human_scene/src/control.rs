@@ -1,5 +1,5 @@
 //! Muscle control modes: `off`, `relaxed`, `braced` and `reflex`, one law for all three
-//! models.
+//! models; and `umat43-reflex`, VEXAT's own reflex controller (not in the default set).
 //!
 //! Every mode computes an excitation `u` per muscle; one first-order activation dynamics,
 //! the same for every model, turns it into the activation `a` that every model receives as
@@ -24,9 +24,19 @@
 //!   fibre length: the rigid-tendon estimate of the fibre velocity, the same input for every
 //!   model whatever its tendon (the models' own fibre velocities differ, which would make the
 //!   reflex depend on the model under test).
+//! * `umat43-reflex` (VEXAT only, [`ControlMode::applies_to`]): each muscle's VEXAT model runs
+//!   the delayed stretch reflex of its LS-DYNA original (`ctrlType = 3`, `vexat.md` §7.13,
+//!   [`muscle::vexat::Vexat::with_reflex`]): excitation 1 once the fibre (`lceATN`) of
+//!   `ctlDelay` ago is longer than `(1 + ctlThrsh)` times its length at the start, held until
+//!   it is back below that length, else the relaxed level; the model's own activation
+//!   dynamics (§4.9) integrate it, and the control handed over here is ignored. `ctlDelay`
+//!   and `ctlThrsh` are the card values of the muscle's parameter file; the relaxed level is
+//!   the muscle's level in `relaxed` (this controller keeps it as the muscle's constant
+//!   level, so the posture adjustment is that of `relaxed`).
 
 use std::collections::VecDeque;
 
+use muscle::ModelKind;
 use serde::{Deserialize, Serialize};
 
 use crate::muscles::Region;
@@ -43,11 +53,16 @@ pub enum ControlMode {
     Braced,
     /// Relaxed, with a stretch reflex.
     Reflex,
+    /// VEXAT's own delayed stretch reflex (`umat43`'s `ctrlType = 3`), from the relaxed levels.
+    Umat43Reflex,
 }
 
 impl ControlMode {
-    /// Every mode, in the order of the reports.
+    /// The modes of the default batch, in the order of the reports.
     pub const ALL: [ControlMode; 4] = [Self::Off, Self::Relaxed, Self::Braced, Self::Reflex];
+
+    /// The modes run only when asked for, after [`ControlMode::ALL`] in the reports.
+    pub const EXTRA: [ControlMode; 1] = [Self::Umat43Reflex];
 
     /// The mode's name.
     pub fn name(self) -> &'static str {
@@ -56,12 +71,21 @@ impl ControlMode {
             Self::Relaxed => "relaxed",
             Self::Braced => "braced",
             Self::Reflex => "reflex",
+            Self::Umat43Reflex => "umat43-reflex",
         }
     }
 
     /// The mode called `name`.
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
+        Self::ALL
+            .into_iter()
+            .chain(Self::EXTRA)
+            .find(|m| m.name() == name)
+    }
+
+    /// Whether the mode can drive `model`: `umat43-reflex` only VEXAT, the others every model.
+    pub fn applies_to(self, model: ModelKind) -> bool {
+        self != Self::Umat43Reflex || model == ModelKind::Vexat
     }
 }
 
@@ -236,7 +260,9 @@ impl Controller {
     pub fn level(mode: ControlMode, s: &ControlSettings, region: Region) -> f64 {
         match mode {
             ControlMode::Off => 0.0,
-            ControlMode::Relaxed | ControlMode::Reflex => s.relaxed_excitation,
+            ControlMode::Relaxed | ControlMode::Reflex | ControlMode::Umat43Reflex => {
+                s.relaxed_excitation
+            }
             ControlMode::Braced => match region {
                 Region::Neck => s.braced_neck_excitation,
                 Region::Trunk => s.braced_trunk_excitation,
@@ -263,6 +289,24 @@ impl Controller {
     /// The excitation of muscle `i` over the coming step.
     pub fn excitation(&self, i: usize) -> f64 {
         self.muscles[i].excitation
+    }
+
+    /// The constant level of muscle `i` (the mode's, or the posture-holding one of
+    /// [`Controller::with_levels`]).
+    pub fn level_of(&self, i: usize) -> f64 {
+        self.muscles[i].level
+    }
+
+    /// Records the excitation muscle `i`'s model used at `time_s` (in `umat43-reflex`, where
+    /// the model computes it), for the reflex onsets.
+    pub fn note_model_excitation(&mut self, time_s: f64, i: usize, excitation: f64) {
+        let m = &self.muscles[i];
+        if excitation - m.level >= REFLEX_ONSET_EXCITATION {
+            self.reflex_onset_s.get_or_insert(time_s);
+            if m.region == Region::Neck {
+                self.neck_reflex_onset_s.get_or_insert(time_s);
+            }
+        }
     }
 
     /// The first time any muscle's reflex raised its excitation by

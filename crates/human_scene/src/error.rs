@@ -34,6 +34,15 @@ pub enum HumanSceneError {
     /// The URDF cannot be loaded.
     #[error(transparent)]
     Skeleton(#[from] rapier_actuator::skeleton::SkeletonError),
+    /// A control mode that cannot drive the run's model (`umat43-reflex` with MAT_156 or
+    /// the EHTM).
+    #[error("control mode `{control}` runs only with the VEXAT model, not with `{model}`")]
+    ControlForModel {
+        /// The control mode's name.
+        control: &'static str,
+        /// The model's name.
+        model: &'static str,
+    },
     /// A muscle's parameter file or model cannot be used.
     #[error("{file}: muscle `{muscle}`: {message}")]
     Model {

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use human_body::{MusclePoint, MuscleSet as MuscleSetFile};
+use muscle::vexat::{ReflexSettings, Vexat};
 use muscle::{Control, ModelKind, ModelOptions, build_model};
 use rapier_actuator::{
     ControlSource, CoordinateKind, CoordinateTable, MuscleActuator, MuscleHandle, MusclePath,
@@ -246,4 +247,38 @@ pub fn build_muscles(
         });
     }
     Ok(built)
+}
+
+/// Gives every muscle of `body_muscles` a VEXAT model that runs its own delayed stretch reflex
+/// (control mode `umat43-reflex`, `vexat.md` §7.13): built from the muscle's parameter file
+/// like the VEXAT model of [`build_muscles`], with the file's `ctlDelay` and `ctlThrsh` and
+/// `default_excitation(i)` as muscle `i`'s `exDefault`. The models start at the next step.
+pub fn use_vexat_reflex(
+    muscles: &mut MuscleSet,
+    body_muscles: &[BodyMuscle],
+    default_excitation: impl Fn(usize) -> f64,
+) -> Result<(), HumanSceneError> {
+    let options = ModelOptions::default();
+    for (i, m) in body_muscles.iter().enumerate() {
+        let model_error = |message: String| HumanSceneError::Model {
+            file: m.parameters.clone(),
+            muscle: m.name.clone(),
+            message,
+        };
+        let file = muscle::params::ParameterFile::load(&m.parameters)
+            .map_err(|e| model_error(e.to_string()))?;
+        let vexat = Vexat::from_file(&file, options.initialization)
+            .map_err(|e| model_error(e.to_string()))?;
+        let settings = ReflexSettings {
+            default_excitation: default_excitation(i),
+            ..ReflexSettings::from_card(vexat.params())
+        };
+        let vexat = vexat
+            .with_reflex(settings)
+            .map_err(|e| model_error(e.to_string()))?;
+        if let Some(actuator) = muscles.get_mut(m.handle) {
+            actuator.set_model(Box::new(vexat));
+        }
+    }
+    Ok(())
 }

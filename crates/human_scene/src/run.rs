@@ -159,7 +159,15 @@ struct FallContacts {
 impl HumanRun {
     /// Builds the scene of `file` with `spec`'s model and control: the body posed, the
     /// muscles on it, the sled and belts or the floor and the perturbation.
+    /// Fails before building anything if the control mode cannot drive the model
+    /// ([`ControlMode::applies_to`]).
     pub fn build(file: HumanSceneFile, spec: RunSpec) -> Result<Self, HumanSceneError> {
+        if !spec.control.applies_to(spec.model) {
+            return Err(HumanSceneError::ControlForModel {
+                control: spec.control.name(),
+                model: spec.model.name(),
+            });
+        }
         if let Err((field, value)) = spec.settings.validate() {
             return Err(HumanSceneError::Field {
                 file: file.path.clone(),
@@ -293,6 +301,12 @@ impl HumanRun {
         } else {
             None
         };
+        if spec.control == ControlMode::Umat43Reflex {
+            // The relaxed level of each muscle becomes its model's default excitation.
+            crate::muscles::use_vexat_reflex(&mut muscles, &body_muscles, |i| {
+                controller.level_of(i)
+            })?;
+        }
         let mut run = Self {
             file,
             spec,
@@ -325,6 +339,25 @@ impl HumanRun {
                 actuator.set_control(ControlSource::Constant(Control::Activation(
                     self.controller.activation(i),
                 )));
+            }
+        }
+    }
+
+    /// `umat43-reflex`: hands the excitation each VEXAT model used last to the controller,
+    /// which records the reflex onsets.
+    fn note_model_excitations(&mut self, time_s: f64) {
+        for (i, m) in self.body_muscles.iter().enumerate() {
+            let Some(actuator) = self.muscles.get(m.handle) else {
+                continue;
+            };
+            let model = actuator.model();
+            if let Some(k) = model
+                .diagnostic_names()
+                .iter()
+                .position(|n| *n == "excitation")
+            {
+                self.controller
+                    .note_model_excitation(time_s, i, model.diagnostics()[k]);
             }
         }
     }
@@ -535,6 +568,9 @@ impl HumanRun {
 
     fn measure(&mut self) {
         let t = self.time_s();
+        if self.spec.control == ControlMode::Umat43Reflex {
+            self.note_model_excitations(t);
+        }
         let head_com = self.com("head");
         let pelvis_com = self.com("pelvis");
         let s = &mut self.series;

@@ -165,3 +165,82 @@ fn scene_files_read_and_bad_fields_are_named() {
         "{e}"
     );
 }
+
+#[test]
+fn umat43_reflex_runs_the_vexat_models_own_reflex_in_the_sled() {
+    // Each VEXAT model runs its ctrlType-3 reflex (vexat.md §7.13) from its relaxed level:
+    // the excitation is that level or 1, the level until ctlDelay (25 ms) has passed, and 1
+    // in some muscles once their fibres of 25 ms before were 7.5 % longer than at the start
+    // (the pulse; and, 31 ms in, the levator scapulae, whose fibres lengthen by 8 % in the
+    // first 10 ms as VEXAT settles from its initialisation at the held level 0.40).
+    let file = HumanSceneFile::load(scene("sled_2g5")).unwrap();
+    let mut run = HumanRun::build(file, spec(ControlMode::Umat43Reflex)).unwrap();
+    let relaxed = HumanRun::build(
+        HumanSceneFile::load(scene("sled_2g5")).unwrap(),
+        spec(ControlMode::Relaxed),
+    )
+    .unwrap();
+    // The models' default excitation is the relaxed mode's posture-holding level.
+    for i in 0..run.body_muscles().len() {
+        assert_eq!(
+            run.controller().level_of(i),
+            relaxed.controller().level_of(i)
+        );
+    }
+    let excitation = |run: &HumanRun, i: usize| {
+        let m = run.muscles().get(run.body_muscles()[i].handle).unwrap();
+        let model = m.model();
+        let k = model
+            .diagnostic_names()
+            .iter()
+            .position(|n| *n == "excitation")
+            .unwrap();
+        model.diagnostics()[k]
+    };
+    let mut fired = vec![false; run.body_muscles().len()];
+    while !run.is_finished() {
+        run.step().unwrap();
+        let t = run.time_s();
+        for (i, fired) in fired.iter_mut().enumerate() {
+            let (e, level) = (excitation(&run, i), run.controller().level_of(i));
+            if t < 0.025 {
+                assert_eq!(e, level, "t = {t}");
+            } else {
+                assert!(e == level || e == 1.0, "t = {t}: {e}");
+            }
+            *fired |= e == 1.0;
+        }
+    }
+    let onset = run.controller().reflex_onset_s().expect("a reflex fires");
+    assert!(onset >= 0.025, "onset {onset}");
+    let count = fired.iter().filter(|f| **f).count();
+    assert!(count > 2, "{count} muscles fired");
+    let result = run.finish();
+    assert_eq!(result.steps, 1500);
+    assert_eq!(result.control, ControlMode::Umat43Reflex);
+    let m = sled(&result);
+    assert!(m.head_excursion_m.value.is_finite() && m.head_excursion_m.value > 0.0);
+    assert!(result.worst_range_violation.0 <= RANGE_TOLERANCE_RAD);
+}
+
+#[test]
+fn umat43_reflex_is_an_error_for_the_other_models() {
+    for model in [ModelKind::Mat156, ModelKind::Ehtm] {
+        let file = HumanSceneFile::load(scene("sled_2g5")).unwrap();
+        let e = HumanRun::build(
+            file,
+            RunSpec {
+                model,
+                ..spec(ControlMode::Umat43Reflex)
+            },
+        )
+        .err()
+        .unwrap();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "control mode `umat43-reflex` runs only with the VEXAT model, not with `{model}`"
+            )
+        );
+    }
+}
