@@ -94,6 +94,18 @@ pub struct HumanReport {
 pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
     let started = std::time::Instant::now();
     let root = benchmark::trial::workspace_root();
+    // A mode that cannot drive a model (umat43-reflex without VEXAT) stops the batch before
+    // any run starts.
+    for &control in &options.controls {
+        if let Some(&model) = options.models.iter().find(|m| !control.applies_to(**m)) {
+            return Err(HumanError::Scene(
+                human_scene::HumanSceneError::ControlForModel {
+                    control: control.name(),
+                    model: model.name(),
+                },
+            ));
+        }
+    }
     let mut plan = Vec::new();
     for scene in &options.scenes {
         if !HUMAN_SCENES.contains(&scene.as_str()) {
@@ -392,6 +404,11 @@ fn control_color(control: ControlMode) -> Color {
             r: 44,
             g: 160,
             b: 44,
+        },
+        ControlMode::Umat43Reflex => Color {
+            r: 148,
+            g: 103,
+            b: 189,
         },
     }
 }

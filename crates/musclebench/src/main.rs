@@ -35,7 +35,8 @@ enum Command {
             default_value = "mat156,ehtm,vexat"
         )]
         models: Vec<Model>,
-        /// The control modes, comma separated (off, relaxed, braced, reflex).
+        /// The control modes, comma separated (off, relaxed, braced, reflex; and
+        /// umat43-reflex, VEXAT's own reflex, with --models vexat only).
         #[arg(
             long,
             value_delimiter = ',',
@@ -201,7 +202,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let mut modes = Vec::new();
             for c in &controls {
                 modes.push(human_scene::ControlMode::from_name(c).ok_or_else(|| {
-                    format!("unknown control mode `{c}` (off, relaxed, braced, reflex)")
+                    format!(
+                        "unknown control mode `{c}` (off, relaxed, braced, reflex, umat43-reflex)"
+                    )
                 })?);
             }
             let settings = human_scene::ControlSettings {

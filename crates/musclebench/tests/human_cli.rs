@@ -76,3 +76,61 @@ fn unknown_scenes_and_control_modes_are_errors() {
     assert!(!ok);
     assert!(stderr.contains("unknown control mode `tense`"), "{stderr}");
 }
+
+#[test]
+fn umat43_reflex_runs_vexat_with_its_own_reflex_and_no_other_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    // With another model: an error before any run starts.
+    let (ok, stdout, stderr) = musclebench(&[
+        "human",
+        "--out",
+        out,
+        "--scenes",
+        "sled_2g5",
+        "--models",
+        "mat156,vexat",
+        "--controls",
+        "umat43-reflex",
+        "--quiet",
+    ]);
+    assert!(!ok, "{stdout}");
+    assert!(
+        stderr.contains(
+            "control mode `umat43-reflex` runs only with the VEXAT model, not with `mat156`"
+        ),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("summary.json").exists());
+    let (ok, stdout, stderr) = musclebench(&[
+        "human",
+        "--out",
+        out,
+        "--scenes",
+        "sled_2g5",
+        "--models",
+        "vexat",
+        "--controls",
+        "umat43-reflex",
+        "--quiet",
+    ]);
+    assert!(ok, "stdout: {stdout}\nstderr: {stderr}");
+    assert!(stdout.contains("1 runs (0 failed)"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    let run = &summary["human"]["sled_2g5"]["vexat"]["umat43-reflex"];
+    assert!(run["head_excursion_m"].as_f64().unwrap() > 0.0, "{run}");
+    // A neck model's own reflex fires, not before its 25 ms delay.
+    assert!(
+        run["neck_reflex_onset_s"].as_f64().unwrap() >= 0.025,
+        "{run}"
+    );
+    let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(report.contains("umat43-reflex"), "{report}");
+    assert!(
+        dir.path()
+            .join("human/sled_2g5/vexat_umat43-reflex.csv")
+            .exists()
+    );
+}
