@@ -31,14 +31,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = MusclePath::new(
         "flexor",
         vec![
-            PathPoint {
-                body: skeleton.link("upper_arm").unwrap(),
-                local_m: DVec3::new(0.012, 0.0, 0.062),
-            },
-            PathPoint {
-                body: skeleton.link("forearm").unwrap(),
-                local_m: DVec3::new(0.012, 0.0, -0.02),
-            },
+            PathPoint::fixed(
+                skeleton.link("upper_arm").unwrap(),
+                DVec3::new(0.012, 0.0, 0.062),
+            ),
+            PathPoint::fixed(
+                skeleton.link("forearm").unwrap(),
+                DVec3::new(0.012, 0.0, -0.02),
+            ),
         ],
         &world.bodies,
     )?;

@@ -50,10 +50,7 @@ impl Band {
                     message: format!("the body has no link `{}`", p.link),
                 })?
             };
-            points.push(PathPoint {
-                body: handle,
-                local_m: DVec3::from_array(p.point_m),
-            });
+            points.push(PathPoint::fixed(handle, DVec3::from_array(p.point_m)));
         }
         let path = MusclePath::new(&spec.name, points, &world.bodies).map_err(|source| {
             HumanSceneError::Actuator {

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use human_body::{MusclePoint, MuscleSet as MuscleSetFile};
 use muscle::{Control, ModelKind, ModelOptions, build_model};
 use rapier_actuator::{
-    ControlSource, CoordinateKind, CoordinateTable, MuscleActuator, MuscleHandle, MusclePath,
-    MuscleSet, PathCoordinate, PathPoint, PointRule, ZxyAngle,
+    ControlSource, CoordinateKind, CoordinateTable, MovingTerm, MuscleActuator, MuscleHandle,
+    MusclePath, MuscleSet, PathCoordinate, PathPoint, PointKind, ZxyAngle,
 };
 use rapier3d::math::glamx::glam::{DQuat, DVec3};
 use rapier3d::prelude::PhysicsWorld;
@@ -128,7 +128,6 @@ pub fn build_muscles(
     let mut built = Vec::with_capacity(set.muscles.len());
     for line in &set.muscles {
         let mut points = Vec::new();
-        let mut rules = Vec::new();
         let mut used: Vec<String> = Vec::new();
         let mut index_of = |name: &str| -> Result<usize, HumanSceneError> {
             if !set.coordinates.iter().any(|c| c.name == name) {
@@ -153,22 +152,21 @@ pub fn build_muscles(
                     point.link()
                 ))
             })?;
-            let (local, rule) = match point {
-                MusclePoint::Fixed { position_m, .. } => (*position_m, PointRule::Fixed),
+            let kind = match point {
+                MusclePoint::Fixed { position_m, .. } => PointKind::Fixed {
+                    local_m: DVec3::from_array(*position_m),
+                },
                 MusclePoint::Conditional {
                     position_m,
                     coordinate,
                     range_rad,
                     ..
-                } => (
-                    *position_m,
-                    PointRule::Conditional {
-                        coordinate: index_of(coordinate)?,
-                        range_rad: *range_rad,
-                    },
-                ),
+                } => PointKind::Conditional {
+                    local_m: DVec3::from_array(*position_m),
+                    coordinate: index_of(coordinate)?,
+                    range_rad: *range_rad,
+                },
                 MusclePoint::Moving {
-                    position_m,
                     coordinate,
                     x,
                     y,
@@ -181,31 +179,22 @@ pub fn build_muscles(
                             t.coordinate_rad.clone(),
                             t.position_m.clone(),
                         )
+                        .map_err(|source| HumanSceneError::Body {
+                            file: file.to_path_buf(),
+                            message: format!("{source}"),
+                        })
                     };
-                    let tables = [table(x), table(y), table(z)];
-                    let [x, y, z] = tables;
-                    let actuator_error = |source| HumanSceneError::Body {
-                        file: file.to_path_buf(),
-                        message: format!("{source}"),
-                    };
-                    (
-                        *position_m,
-                        PointRule::Moving {
+                    // The tables give the whole position: no offset, one term.
+                    PointKind::Moving {
+                        offset_m: DVec3::ZERO,
+                        terms: vec![MovingTerm {
                             coordinate: index_of(coordinate)?,
-                            tables: Box::new([
-                                x.map_err(actuator_error)?,
-                                y.map_err(actuator_error)?,
-                                z.map_err(actuator_error)?,
-                            ]),
-                        },
-                    )
+                            tables: Box::new([table(x)?, table(y)?, table(z)?]),
+                        }],
+                    }
                 }
             };
-            points.push(PathPoint {
-                body: link,
-                local_m: DVec3::from_array(local),
-            });
-            rules.push(rule);
+            points.push(PathPoint { body: link, kind });
         }
         let path_coordinates = used
             .iter()
@@ -219,7 +208,7 @@ pub fn build_muscles(
             })
             .collect();
         let path =
-            MusclePath::with_rules(&line.name, points, rules, path_coordinates, &world.bodies)
+            MusclePath::with_coordinates(&line.name, points, path_coordinates, &world.bodies)
                 .map_err(|e| body_error(e.to_string()))?;
         let parameters = parameter_file(models, &line.name);
         let model_error = |message: String| HumanSceneError::Model {

@@ -81,14 +81,8 @@ fn rig(kind: ModelKind) -> (PhysicsWorld, MuscleSet, RigidBodyHandle) {
     let path = MusclePath::new(
         "m",
         vec![
-            PathPoint {
-                body: ground,
-                local_m: DVec3::ZERO,
-            },
-            PathPoint {
-                body: carriage,
-                local_m: DVec3::ZERO,
-            },
+            PathPoint::fixed(ground, DVec3::ZERO),
+            PathPoint::fixed(carriage, DVec3::ZERO),
         ],
         &world.bodies,
     )
@@ -175,14 +169,8 @@ fn skeleton_with_muscles() -> (PhysicsWorld, MuscleSet) {
         let path = MusclePath::new(
             &format!("m{m}"),
             vec![
-                PathPoint {
-                    body: links[joint],
-                    local_m: DVec3::new(0.012 * side, lateral, -0.02),
-                },
-                PathPoint {
-                    body: links[joint + 1],
-                    local_m: DVec3::new(0.012 * side, lateral, 0.005),
-                },
+                PathPoint::fixed(links[joint], DVec3::new(0.012 * side, lateral, -0.02)),
+                PathPoint::fixed(links[joint + 1], DVec3::new(0.012 * side, lateral, 0.005)),
             ],
             &world.bodies,
         )

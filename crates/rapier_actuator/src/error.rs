@@ -48,7 +48,7 @@ pub enum ActuatorError {
         /// Time, s.
         time_s: f64,
     },
-    /// A path point rule that cannot be used (a conditional origin or insertion, an unknown
+    /// A path point that cannot be used (a conditional origin or insertion, an unknown
     /// coordinate, an unordered range).
     #[error("muscle `{muscle}`: path point {point}: {problem}")]
     BadPointRule {

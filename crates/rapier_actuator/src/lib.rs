@@ -3,6 +3,8 @@
 //! * [`MusclePath`]: attachment points on rigid bodies (origin, via points, insertion; fixed,
 //!   conditional or moving with a [`PathCoordinate`]); the path's length, lengthening velocity
 //!   and segment directions, in `f64`.
+//! * [`moment_arm`]: moment arms `−∂L/∂q` of paths about the coordinates of a [`JointTree`]
+//!   (hinges, prismatic joints, a ball joint's z-x-y angles), computed exactly in `f64`.
 //! * [`MuscleActuator`]: a path, a boxed [`muscle::MuscleModel`] of any kind, and its
 //!   [`ControlSource`].
 //! * [`MuscleSet`]: the muscles of a scene, stepped in lockstep with the rigid-body solver
@@ -37,8 +39,8 @@
 //! let path = MusclePath::new(
 //!     "soleus",
 //!     vec![
-//!         PathPoint { body: ground, local_m: DVec3::ZERO },
-//!         PathPoint { body: mass, local_m: DVec3::ZERO },
+//!         PathPoint::fixed(ground, DVec3::ZERO),
+//!         PathPoint::fixed(mass, DVec3::ZERO),
 //!     ],
 //!     &world.bodies,
 //! )?;
@@ -64,6 +66,7 @@ mod control;
 pub mod convert;
 pub mod coordinate;
 mod error;
+pub mod moment_arm;
 pub mod path;
 #[cfg(feature = "rerun")]
 pub mod record;
@@ -76,8 +79,9 @@ pub use actuator::MuscleActuator;
 pub use control::ControlSource;
 pub use coordinate::{CoordinateKind, CoordinateTable, PathCoordinate, ZxyAngle};
 pub use error::ActuatorError;
+pub use moment_arm::{BodyPoses, JointTree, MomentArmError, PathMomentArm};
 pub use path::{
-    BodyMotion, MIN_SEGMENT_LENGTH_M, MusclePath, PathKinematics, PathPoint, PointRule,
+    BodyMotion, MIN_SEGMENT_LENGTH_M, MovingTerm, MusclePath, PathKinematics, PathPoint, PointKind,
 };
 pub use scene::{Scene, SceneError, SceneFile};
 pub use set::{KinematicHint, MuscleHandle, MuscleSet};

@@ -1,11 +1,12 @@
 //! The geometry of a muscle path: attachment points on rigid bodies, the path's length and
 //! lengthening velocity, and the segment directions along which its tension acts.
 //!
-//! A point is fixed in its body, or follows a [`PointRule`]: *conditional* (on the path only
-//! while a joint coordinate lies in a range, as OpenSim's conditional path points) or *moving*
-//! (its position in its body tabulated against a joint coordinate, as OpenSim's moving path
-//! points; the quadriceps insertion on the shank follows the knee angle). The coordinates are
-//! [`PathCoordinate`]s, read from the bodies' motions.
+//! A [`PathPoint`] is fixed in its body, *conditional* (on the path only while a joint
+//! coordinate lies in a range, as OpenSim's conditional path points) or *moving* (its position
+//! in its body tabulated against one or more joint coordinates, as OpenSim's moving path
+//! points; the quadriceps insertion on the shank follows the knee angle); see [`PointKind`].
+//! The coordinates are [`PathCoordinate`]s, read from the bodies' motions. Moment arms of a
+//! path about the joints of a tree are in [`crate::moment_arm`].
 //!
 //! The path knows geometry, never physiology; everything here is computed in `f64` from the
 //! bodies' poses and velocities.
@@ -21,36 +22,66 @@ use crate::error::ActuatorError;
 /// by the `f32` rounding of the poses (about 1e-8 m near 0.1 m).
 pub const MIN_SEGMENT_LENGTH_M: f64 = 1e-6;
 
-/// A point fixed in a rigid body's frame: an origin, via point or insertion of a muscle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// An attachment point of a path (origin, via point or insertion): its body and how it sits
+/// in that body.
+#[derive(Debug, Clone, PartialEq)]
 pub struct PathPoint {
     /// The body the point moves with.
     pub body: RigidBodyHandle,
-    /// The point in the body's frame (not its centre of mass frame), m.
-    pub local_m: DVec3,
+    /// Fixed, conditional or moving.
+    pub kind: PointKind,
 }
 
-/// How a path point moves with its joint coordinates (a fixed point needs none).
+impl PathPoint {
+    /// A point fixed in `body` at `local_m` (in the body's frame, not its centre of mass
+    /// frame), m.
+    pub fn fixed(body: RigidBodyHandle, local_m: DVec3) -> Self {
+        Self {
+            body,
+            kind: PointKind::Fixed { local_m },
+        }
+    }
+}
+
+/// Where a path point sits in its body, and when it is on the path. Coordinates are indices
+/// into the path's [`MusclePath::coordinates`].
 #[derive(Debug, Clone, PartialEq)]
-pub enum PointRule {
-    /// Fixed in its body at [`PathPoint::local_m`].
-    Fixed,
-    /// On the path only while coordinate `coordinate` (an index into the path's coordinates)
-    /// lies in `range_rad` (bounds included); fixed in its body at [`PathPoint::local_m`].
+pub enum PointKind {
+    /// Fixed in the body at `local_m`.
+    Fixed {
+        /// The point in the body's frame, m.
+        local_m: DVec3,
+    },
+    /// Fixed in the body at `local_m`, on the path only while coordinate `coordinate` lies in
+    /// `range_rad` (bounds included), as OpenSim's conditional path points.
     Conditional {
+        /// The point in the body's frame, m.
+        local_m: DVec3,
         /// Index of the coordinate in the path's list.
         coordinate: usize,
         /// Lower and upper bound, rad.
         range_rad: [f64; 2],
     },
-    /// Its position in its body is `(x(q), y(q), z(q))`, each tabulated against coordinate
-    /// `coordinate`; [`PathPoint::local_m`] is ignored.
+    /// Moving in the body with one or more coordinates, as OpenSim's moving path points:
+    /// `p = offset_m + Σ_k (x_k(q_k), y_k(q_k), z_k(q_k))`, a sum of one [`MovingTerm`] per
+    /// coordinate (a point that follows one coordinate has a zero offset and one term; a
+    /// point that follows three neck rotations has three terms).
     Moving {
-        /// Index of the coordinate in the path's list.
-        coordinate: usize,
-        /// The x, y and z tables, m.
-        tables: Box<[CoordinateTable; 3]>,
+        /// The constant part of the position in the body's frame, m.
+        offset_m: DVec3,
+        /// The tabulated displacements, one per coordinate.
+        terms: Vec<MovingTerm>,
     },
+}
+
+/// One coordinate's share of a moving point's position: its x, y and z displacements in the
+/// body's frame, each tabulated against the coordinate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingTerm {
+    /// Index of the coordinate in the path's list.
+    pub coordinate: usize,
+    /// The x, y and z tables, m.
+    pub tables: Box<[CoordinateTable; 3]>,
 }
 
 /// Pose and velocity of one body, in `f64`, as the path uses them.
@@ -120,8 +151,8 @@ pub struct PathKinematics {
     /// misses this part of the muscle's work; the set applies `−T·∂L/∂q` of it as a
     /// generalized force on the coordinate, so the muscle's power is exactly `−T·dL/dt`.
     pub coordinate_length_gradients_m_per_rad: Vec<f64>,
-    /// The moving points on the path: (index among the points on the path, coordinate index,
-    /// `R·dp/dq` in the world, m/rad).
+    /// The moving points' terms on the path: (index among the points on the path, coordinate
+    /// index, `R·∂p/∂q` in the world, m/rad), one entry per [`MovingTerm`].
     pub moving_point_slopes: Vec<(usize, usize, DVec3)>,
     /// Unit vector of each segment, from point `k` towards point `k + 1`.
     pub directions: Vec<DVec3>,
@@ -159,39 +190,37 @@ impl PathKinematics {
 }
 
 /// An ordered list of attachment points: origin, any number of via points, insertion, each
-/// fixed, conditional or moving (see [`PointRule`]).
+/// fixed, conditional or moving (see [`PointKind`]), and the joint coordinates the conditional
+/// and moving points depend on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MusclePath {
     points: Vec<PathPoint>,
-    rules: Vec<PointRule>,
     coordinates: Vec<PathCoordinate>,
 }
 
 impl MusclePath {
-    /// A path through fixed `points`, checked against the bodies: at least two points, every
-    /// body in `bodies`, finite coordinates, and no zero-length segment at the current poses.
-    /// `muscle` names the muscle in errors.
+    /// A path through `points` without coordinates (so fixed points only), checked as
+    /// [`MusclePath::with_coordinates`] does. `muscle` names the muscle in errors.
     pub fn new(
         muscle: &str,
         points: Vec<PathPoint>,
         bodies: &RigidBodySet,
     ) -> Result<Self, ActuatorError> {
-        let rules = vec![PointRule::Fixed; points.len()];
-        Self::with_rules(muscle, points, rules, Vec::new(), bodies)
+        Self::with_coordinates(muscle, points, Vec::new(), bodies)
     }
 
-    /// A path whose points follow `rules` (one per point) on the joint `coordinates`, checked
-    /// as [`MusclePath::new`] does, and also: one rule per point, every rule's coordinate in
-    /// the list, the first and last points not conditional, ranges ordered, and every
-    /// coordinate's bodies in `bodies`.
-    pub fn with_rules(
+    /// A path through `points` whose conditional and moving points depend on the joint
+    /// `coordinates`, checked against the bodies: at least two points, every body in `bodies`,
+    /// finite positions, every point's coordinates in the list, the first and last points not
+    /// conditional, ranges ordered, and no zero-length segment at the current poses. `muscle`
+    /// names the muscle in errors.
+    pub fn with_coordinates(
         muscle: &str,
         points: Vec<PathPoint>,
-        rules: Vec<PointRule>,
         coordinates: Vec<PathCoordinate>,
         bodies: &RigidBodySet,
     ) -> Result<Self, ActuatorError> {
-        let bad_rule = |point: usize, problem: String| ActuatorError::BadPointRule {
+        let bad_point = |point: usize, problem: String| ActuatorError::BadPointRule {
             muscle: muscle.to_string(),
             point,
             problem,
@@ -202,56 +231,58 @@ impl MusclePath {
                 found: points.len(),
             });
         }
-        if rules.len() != points.len() {
-            return Err(bad_rule(
-                rules.len().min(points.len()),
-                format!("{} rules for {} points", rules.len(), points.len()),
-            ));
-        }
+        let known = |point: usize, coordinate: usize| {
+            if coordinate < coordinates.len() {
+                Ok(())
+            } else {
+                Err(bad_point(
+                    point,
+                    format!(
+                        "coordinate {coordinate}, but the path has {}",
+                        coordinates.len()
+                    ),
+                ))
+            }
+        };
         for (i, p) in points.iter().enumerate() {
-            if !p.local_m.is_finite() {
+            let position = match &p.kind {
+                PointKind::Fixed { local_m } => *local_m,
+                PointKind::Conditional {
+                    local_m,
+                    coordinate,
+                    range_rad,
+                } => {
+                    if i == 0 || i + 1 == points.len() {
+                        return Err(bad_point(
+                            i,
+                            "the origin and the insertion cannot be conditional".into(),
+                        ));
+                    }
+                    if range_rad.iter().any(|r| r.is_nan()) || range_rad[0] > range_rad[1] {
+                        return Err(bad_point(
+                            i,
+                            format!("range [{}, {}] is not ordered", range_rad[0], range_rad[1]),
+                        ));
+                    }
+                    known(i, *coordinate)?;
+                    *local_m
+                }
+                PointKind::Moving { offset_m, terms } => {
+                    for term in terms {
+                        known(i, term.coordinate)?;
+                    }
+                    *offset_m
+                }
+            };
+            if !position.is_finite() {
                 return Err(ActuatorError::NonFinitePoint {
                     muscle: muscle.to_string(),
                     point: i,
                 });
             }
         }
-        for (i, rule) in rules.iter().enumerate() {
-            let coordinate = match rule {
-                PointRule::Fixed => continue,
-                PointRule::Conditional {
-                    coordinate,
-                    range_rad,
-                } => {
-                    if i == 0 || i + 1 == points.len() {
-                        return Err(bad_rule(
-                            i,
-                            "the origin and the insertion cannot be conditional".into(),
-                        ));
-                    }
-                    if range_rad.iter().any(|r| r.is_nan()) || range_rad[0] > range_rad[1] {
-                        return Err(bad_rule(
-                            i,
-                            format!("range [{}, {}] is not ordered", range_rad[0], range_rad[1]),
-                        ));
-                    }
-                    *coordinate
-                }
-                PointRule::Moving { coordinate, .. } => *coordinate,
-            };
-            if coordinate >= coordinates.len() {
-                return Err(bad_rule(
-                    i,
-                    format!(
-                        "coordinate {coordinate}, but the path has {}",
-                        coordinates.len()
-                    ),
-                ));
-            }
-        }
         let path = Self {
             points,
-            rules,
             coordinates,
         };
         let mut kinematics = PathKinematics::default();
@@ -266,12 +297,7 @@ impl MusclePath {
         &self.points
     }
 
-    /// The rule of each point.
-    pub fn rules(&self) -> &[PointRule] {
-        &self.rules
-    }
-
-    /// The joint coordinates the rules refer to.
+    /// The joint coordinates the points refer to.
     pub fn coordinates(&self) -> &[PathCoordinate] {
         &self.coordinates
     }
@@ -315,36 +341,44 @@ impl MusclePath {
         out.length_m = 0.0;
         out.velocity_m_per_s = 0.0;
         let mut previous_velocity = DVec3::ZERO;
-        for (i, (point, rule)) in self.points.iter().zip(&self.rules).enumerate() {
-            let (local, local_velocity) = match rule {
-                PointRule::Fixed => (point.local_m, DVec3::ZERO),
-                PointRule::Conditional {
-                    coordinate,
-                    range_rad,
-                } => {
-                    let q = out.coordinates[*coordinate].value_rad;
-                    if q < range_rad[0] || q > range_rad[1] {
-                        continue;
-                    }
-                    (point.local_m, DVec3::ZERO)
+        for (i, point) in self.points.iter().enumerate() {
+            if let PointKind::Conditional {
+                coordinate,
+                range_rad,
+                ..
+            } = &point.kind
+            {
+                let q = out.coordinates[*coordinate].value_rad;
+                if q < range_rad[0] || q > range_rad[1] {
+                    continue;
                 }
-                PointRule::Moving { coordinate, tables } => {
-                    let state = out.coordinates[*coordinate];
-                    let [x, y, z] = [0, 1, 2].map(|k| tables[k].value_and_slope(state.value_rad));
-                    let slope = DVec3::new(x.1, y.1, z.1);
-                    out.moving_point_slopes
-                        .push((out.points_m.len(), *coordinate, slope));
-                    (DVec3::new(x.0, y.0, z.0), slope * state.rate_rad_per_s)
+            }
+            let m = motion(point.body).ok_or_else(|| missing(i, point.body))?;
+            let (local, local_velocity) = match &point.kind {
+                PointKind::Fixed { local_m } | PointKind::Conditional { local_m, .. } => {
+                    (*local_m, DVec3::ZERO)
+                }
+                PointKind::Moving { offset_m, terms } => {
+                    let mut local = *offset_m;
+                    let mut local_velocity = DVec3::ZERO;
+                    for term in terms {
+                        let state = out.coordinates[term.coordinate];
+                        let [x, y, z] =
+                            [0, 1, 2].map(|k| term.tables[k].value_and_slope(state.value_rad));
+                        let slope = DVec3::new(x.1, y.1, z.1);
+                        local += DVec3::new(x.0, y.0, z.0);
+                        local_velocity += slope * state.rate_rad_per_s;
+                        out.moving_point_slopes.push((
+                            out.points_m.len(),
+                            term.coordinate,
+                            m.pose.rotation * slope,
+                        ));
+                    }
+                    (local, local_velocity)
                 }
             };
-            let m = motion(point.body).ok_or_else(|| missing(i, point.body))?;
             let world = m.pose.transform_point(local);
             let velocity = m.velocity_at(world) + m.pose.rotation * local_velocity;
-            if let Some(last) = out.moving_point_slopes.last_mut()
-                && last.0 == out.points_m.len()
-            {
-                last.2 = m.pose.rotation * last.2;
-            }
             if let Some(&last) = out.points_m.last() {
                 let delta = world - last;
                 let length = delta.length();

@@ -894,10 +894,7 @@ impl Scene {
             let mut points = Vec::new();
             for (i, (link_name, local)) in m.path.iter().enumerate() {
                 let body = link(link_name, format!("muscle `{}`, path point {i}", m.name))?;
-                points.push(PathPoint {
-                    body,
-                    local_m: DVec3::from_array(*local),
-                });
+                points.push(PathPoint::fixed(body, DVec3::from_array(*local)));
             }
             let model_error = |message: String| SceneError::Model {
                 scene: scene.clone(),

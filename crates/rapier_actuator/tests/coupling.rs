@@ -21,10 +21,7 @@ fn mat156() -> Mat156 {
 }
 
 fn point(body: RigidBodyHandle, x: f64, y: f64, z: f64) -> PathPoint {
-    PathPoint {
-        body,
-        local_m: DVec3::new(x, y, z),
-    }
+    PathPoint::fixed(body, DVec3::new(x, y, z))
 }
 
 /// A free solid ball of `mass_kg` and `radius_m`, without a collider (so no contacts).

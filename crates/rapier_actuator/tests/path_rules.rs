@@ -4,8 +4,8 @@
 
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{
-    ActuatorError, BodyMotion, CoordinateKind, CoordinateTable, MusclePath, PathCoordinate,
-    PathKinematics, PathPoint, PointRule, ZxyAngle,
+    ActuatorError, BodyMotion, CoordinateKind, CoordinateTable, MovingTerm, MusclePath,
+    PathCoordinate, PathKinematics, PathPoint, PointKind, ZxyAngle,
 };
 use rapier3d::math::glamx::glam::{DQuat, DVec3};
 use rapier3d::prelude::*;
@@ -34,35 +34,31 @@ fn knee(thigh: RigidBodyHandle, shank: RigidBodyHandle) -> PathCoordinate {
 /// y = −0.2, z = 0.
 fn knee_path(bodies: &RigidBodySet, thigh: RigidBodyHandle, shank: RigidBodyHandle) -> MusclePath {
     let table = |q: Vec<f64>, v: Vec<f64>| CoordinateTable::new("m", q, v).unwrap();
-    MusclePath::with_rules(
+    MusclePath::with_coordinates(
         "m",
         vec![
+            PathPoint::fixed(thigh, DVec3::new(0.0, 0.3, 0.0)),
             PathPoint {
-                body: thigh,
-                local_m: DVec3::new(0.0, 0.3, 0.0),
+                body: shank,
+                kind: PointKind::Conditional {
+                    local_m: DVec3::new(0.05, -0.1, 0.0),
+                    coordinate: 0,
+                    range_rad: [-1.0, -0.5],
+                },
             },
             PathPoint {
                 body: shank,
-                local_m: DVec3::new(0.05, -0.1, 0.0),
-            },
-            PathPoint {
-                body: shank,
-                local_m: DVec3::ZERO,
-            },
-        ],
-        vec![
-            PointRule::Fixed,
-            PointRule::Conditional {
-                coordinate: 0,
-                range_rad: [-1.0, -0.5],
-            },
-            PointRule::Moving {
-                coordinate: 0,
-                tables: Box::new([
-                    table(vec![-2.0, 0.0], vec![0.02, 0.04]),
-                    table(vec![0.0], vec![-0.2]),
-                    table(vec![0.0], vec![0.0]),
-                ]),
+                kind: PointKind::Moving {
+                    offset_m: DVec3::ZERO,
+                    terms: vec![MovingTerm {
+                        coordinate: 0,
+                        tables: Box::new([
+                            table(vec![-2.0, 0.0], vec![0.02, 0.04]),
+                            table(vec![0.0], vec![-0.2]),
+                            table(vec![0.0], vec![0.0]),
+                        ]),
+                    }],
+                },
             },
         ],
         vec![knee(thigh, shank)],
@@ -240,45 +236,31 @@ fn loads_deliver_the_muscle_power() {
 }
 
 #[test]
-fn bad_rules_are_errors() {
+fn bad_points_are_errors() {
     let (bodies, thigh, shank) = two_bodies();
-    let points = vec![
-        PathPoint {
-            body: thigh,
-            local_m: DVec3::new(0.0, 0.3, 0.0),
+    let origin = PathPoint::fixed(thigh, DVec3::new(0.0, 0.3, 0.0));
+    let insertion = PathPoint::fixed(shank, DVec3::new(0.0, -0.2, 0.0));
+    let conditional = PathPoint {
+        body: shank,
+        kind: PointKind::Conditional {
+            local_m: DVec3::new(0.0, -0.1, 0.0),
+            coordinate: 0,
+            range_rad: [-1.0, 0.0],
         },
-        PathPoint {
-            body: shank,
-            local_m: DVec3::new(0.0, -0.2, 0.0),
-        },
-    ];
-    let conditional = PointRule::Conditional {
-        coordinate: 0,
-        range_rad: [-1.0, 0.0],
     };
-    let e = MusclePath::with_rules(
+    let e = MusclePath::with_coordinates(
         "m",
-        points.clone(),
-        vec![conditional.clone(), PointRule::Fixed],
+        vec![conditional.clone(), insertion.clone()],
         vec![knee(thigh, shank)],
         &bodies,
     )
     .unwrap_err();
     assert!(e.to_string().contains("origin and the insertion"), "{e}");
-    let e = MusclePath::with_rules(
-        "m",
-        points.clone(),
-        vec![PointRule::Fixed, PointRule::Fixed],
-        Vec::new(),
-        &bodies,
-    );
+    let e = MusclePath::new("m", vec![origin.clone(), insertion.clone()], &bodies);
     assert!(e.is_ok());
-    let three = vec![points[0], points[1], points[1]];
-    let e = MusclePath::with_rules(
+    let e = MusclePath::new(
         "m",
-        three,
-        vec![PointRule::Fixed, conditional, PointRule::Fixed],
-        Vec::new(),
+        vec![origin.clone(), conditional.clone(), insertion.clone()],
         &bodies,
     )
     .unwrap_err();
@@ -286,7 +268,16 @@ fn bad_rules_are_errors() {
         e.to_string().contains("coordinate 0, but the path has 0"),
         "{e}"
     );
-    let e = MusclePath::with_rules("m", points, vec![PointRule::Fixed], Vec::new(), &bodies)
-        .unwrap_err();
-    assert!(e.to_string().contains("1 rules for 2 points"), "{e}");
+    let mut unordered = conditional;
+    if let PointKind::Conditional { range_rad, .. } = &mut unordered.kind {
+        *range_rad = [0.5, -0.5];
+    }
+    let e = MusclePath::with_coordinates(
+        "m",
+        vec![origin, unordered, insertion],
+        vec![knee(thigh, shank)],
+        &bodies,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("not ordered"), "{e}");
 }

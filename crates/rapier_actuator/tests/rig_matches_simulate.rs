@@ -63,14 +63,8 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
     let path = MusclePath::new(
         "soleus",
         vec![
-            PathPoint {
-                body: ground,
-                local_m: DVec3::new(-initial_length, 0.0, 0.0),
-            },
-            PathPoint {
-                body: carriage,
-                local_m: DVec3::ZERO,
-            },
+            PathPoint::fixed(ground, DVec3::new(-initial_length, 0.0, 0.0)),
+            PathPoint::fixed(carriage, DVec3::ZERO),
         ],
         &bodies,
     )
