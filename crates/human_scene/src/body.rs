@@ -24,6 +24,7 @@ use std::path::Path;
 use human_body::JointSet;
 use rapier_actuator::convert::{PoseF64, pose_to_f64};
 use rapier_actuator::coordinate::{twist_angle, zxy_angles_and_rates};
+use rapier_actuator::moment_arm::{JointTree, MomentArmError, TreeJoint, TreeJointKind};
 use rapier_actuator::skeleton::{JointModel, Skeleton, compose};
 use rapier_actuator::{BodyMotion, CoordinateKind, PathCoordinate, ZxyAngle};
 use rapier3d::dynamics::{JointAxis, MultibodyIndex, RigidBodyHandle};
@@ -364,6 +365,29 @@ impl Body {
     /// The body of link `name`.
     pub fn link(&self, name: &str) -> Option<RigidBodyHandle> {
         self.skeleton.link(name)
+    }
+
+    /// The joints as a joint tree for moment arms: hinges about their axes, ball joints with
+    /// the sheet's signed z-x-y angles (coordinates `<joint>.z`, `.x`, `.y`), each centred at
+    /// its origin in the parent link, whose frame is the joint frame.
+    pub fn joint_tree(&self) -> Result<JointTree, MomentArmError> {
+        JointTree::new(
+            self.joints
+                .iter()
+                .map(|j| TreeJoint {
+                    name: j.name.clone(),
+                    parent: j.parent_body,
+                    child: j.child_body,
+                    centre_in_parent_m: j.origin_m,
+                    parent_frame: DQuat::IDENTITY,
+                    child_frame: DQuat::IDENTITY,
+                    kind: match j.kind {
+                        BodyJointKind::Hinge { axis } => TreeJointKind::Hinge { axis },
+                        BodyJointKind::Ball { signs } => TreeJointKind::Ball { signs },
+                    },
+                })
+                .collect(),
+        )
     }
 
     /// Poses a freshly loaded body: the pelvis frame at `pelvis`, every joint at the angles of

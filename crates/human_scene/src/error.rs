@@ -55,6 +55,15 @@ pub enum HumanSceneError {
         #[source]
         source: Box<rapier_actuator::ActuatorError>,
     },
+    /// A joint tree or a moment arm cannot be computed.
+    #[error("{scene}: {source}")]
+    MomentArm {
+        /// The file the body or muscle comes from.
+        scene: PathBuf,
+        /// The moment-arm error.
+        #[source]
+        source: Box<rapier_actuator::MomentArmError>,
+    },
     /// The simulation produced a non-finite value.
     #[error("{scene}: at t = {time_s} s: {what} is not finite")]
     NonFinite {

@@ -17,9 +17,9 @@
 //!
 //! `M_j(a) = Σ_i r_ij·(a_i·ΔF_i + F0_i) = −G_j`
 //!
-//! where `r_ij = −∂L_i/∂q_j` is muscle `i`'s moment arm (central difference of its path length
-//! with the distal links turned by ±[`ROTATION_STEP_RAD`] about the joint's axis, so that
-//! conditional and moving points count), `ΔF_i` its active force at its initial length (its
+//! where `r_ij = −∂L_i/∂q_j` is muscle `i`'s moment arm about the joint's axis with the distal
+//! links turning ([`rapier_actuator::moment_arm`], exact, conditional and moving points
+//! included), `ΔF_i` its active force at its initial length (its
 //! own model held at that length at activation 1, minus at 0), `F0_i` the passive force (at
 //! activation 0), and `G_j` the gravity moment. Where the seat can take an excess
 //! ([`Support`]: the torso pressed into the seat back, the thighs into the seat pan), the
@@ -41,7 +41,8 @@ use std::path::Path;
 use muscle::{Control, ModelKind, ModelOptions, MuscleInput, build_model};
 use nalgebra::{DMatrix, DVector};
 use rapier_actuator::convert::pose_to_f64;
-use rapier_actuator::{BodyMotion, MuscleSet, PathKinematics};
+use rapier_actuator::moment_arm::{AxisMotion, CoordinateAxis};
+use rapier_actuator::{MuscleSet, PathKinematics};
 use rapier3d::dynamics::RigidBodyHandle;
 use rapier3d::math::glamx::glam::DVec3;
 use rapier3d::prelude::PhysicsWorld;
@@ -125,9 +126,6 @@ pub const STANDING: [PosturalJoint; 11] = [
     joint("ankle_l", Balance::Zero, Support::None),
 ];
 
-/// Rotation of the distal links for the moment arms' central difference, rad.
-pub const ROTATION_STEP_RAD: f64 = 1e-4;
-
 /// The moment per unit activation above which a muscle counts as an antagonist of a support,
 /// N·m.
 pub const ANTAGONIST_MOMENT_N_M: f64 = 1e-3;
@@ -149,13 +147,6 @@ pub struct PosturalLevels {
     pub supports: Vec<Support>,
     /// The muscles' moment at [`Self::activations`], from the linear force model above, N·m.
     pub muscle_moments_n_m: Vec<f64>,
-}
-
-/// A joint's sagittal axis through its centre, and its distal links.
-struct JointAxis {
-    centre_m: DVec3,
-    axis: DVec3,
-    distal: Vec<RigidBodyHandle>,
 }
 
 /// Every link distal to a joint: its child and the children's subtrees.
@@ -237,9 +228,11 @@ pub fn postural_levels(
             Balance::Zero => 0.0,
         });
         supports.push(support);
-        axes.push(JointAxis {
-            centre_m,
+        axes.push(CoordinateAxis {
+            coordinate: name.to_string(),
+            motion: AxisMotion::Rotation,
             axis,
+            centre_m,
             distal,
         });
     }
@@ -253,36 +246,23 @@ pub fn postural_levels(
         let Some(actuator) = muscles.get(m.handle) else {
             continue;
         };
-        let mut length = |joint: Option<(&JointAxis, f64)>| -> Result<f64, HumanSceneError> {
-            actuator
-                .path()
-                .evaluate(&m.name, 0.0, &mut k, |h| {
-                    let rb = world.bodies.get(h)?;
-                    let mut motion = BodyMotion::of_rapier_body(rb);
-                    if let Some((j, angle)) = joint
-                        && j.distal.contains(&h)
-                    {
-                        motion.pose = motion.pose.turned_about(j.centre_m, j.axis, angle);
-                    }
-                    Some(motion)
-                })
-                .map_err(|source| HumanSceneError::Actuator {
+        let path = actuator.path();
+        let pose = |h| world.bodies.get(h).map(|rb| pose_to_f64(rb.position()));
+        let mut arms = vec![0.0; axes.len()];
+        let mut length_m = 0.0;
+        for (j, axis) in axes.iter().enumerate() {
+            let arm = path
+                .moment_arm(&m.name, axis, pose, &mut k)
+                .map_err(|source| HumanSceneError::MomentArm {
                     scene: m.parameters.clone(),
-                    time_s: 0.0,
                     source: Box::new(source),
                 })?;
-            Ok(k.length_m)
-        };
-        let mut arms = vec![0.0; axes.len()];
-        for (j, axis) in axes.iter().enumerate() {
-            let plus = length(Some((axis, ROTATION_STEP_RAD)))?;
-            let minus = length(Some((axis, -ROTATION_STEP_RAD)))?;
-            arms[j] = -(plus - minus) / (2.0 * ROTATION_STEP_RAD);
+            arms[j] = arm.moment_arm_m;
+            length_m = arm.length_m;
         }
         if arms.iter().all(|r| r.abs() < 1e-9) {
             continue;
         }
-        let length_m = length(None)?;
         let (at_zero, at_one) = held_forces(&m.parameters, model, &options, length_m, &m.name)?;
         for j in 0..axes.len() {
             active[j][i] = arms[j] * (at_one - at_zero).max(0.0);
