@@ -5,7 +5,9 @@
 //! * [`input`]: reading and validating such a history from CSV;
 //! * [`scene`]: a scene file run headless, its probes written as CSV (`musclebench scene`);
 //! * [`run`]: the benchmark of the study (`musclebench run`);
-//! * [`human`]: the human-body sled and fall scenes (`musclebench human`).
+//! * [`human`]: the human-body sled and fall scenes (`musclebench human`);
+//! * [`moment_arms`]: the muscles' moment arms about a joint coordinate over a range
+//!   (`musclebench moment-arms`).
 //!
 //! ```no_run
 //! use musclebench::simulate::{SimulateOptions, simulate};
@@ -25,6 +27,7 @@
 
 pub mod human;
 pub mod input;
+pub mod moment_arms;
 pub mod run;
 pub mod scene;
 pub mod simulate;

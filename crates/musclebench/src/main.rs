@@ -134,6 +134,33 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Init::AsCompiled)]
         init: Init,
     },
+    /// Moment arms of the muscles of a scene (a `scene` file or a human scene file) about one
+    /// rotational joint coordinate over a range: moment_arms.csv and moment_arms.png.
+    MomentArms {
+        /// The scene file (e.g. scenes/human/sled_2g5.toml).
+        scene: PathBuf,
+        /// A muscle's name, or `all`.
+        #[arg(long)]
+        muscle: String,
+        /// The coordinate: a hinge's name, or `<ball joint>.z`, `.x` or `.y`.
+        #[arg(long)]
+        coordinate: String,
+        /// First value of the coordinate, rad.
+        #[arg(long, allow_hyphen_values = true)]
+        from: f64,
+        /// Last value of the coordinate, rad.
+        #[arg(long, allow_hyphen_values = true)]
+        to: f64,
+        /// Number of evenly spaced values.
+        #[arg(long, default_value_t = 50)]
+        steps: usize,
+        /// Every other coordinate at 0 instead of at the scene's initial pose.
+        #[arg(long)]
+        zero_pose: bool,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Run a scene file (URDF skeleton, muscles, drivers) headless and write its probes as CSV.
     Scene {
         /// The scene file (e.g. scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml).
@@ -309,6 +336,44 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 summary.dt_s,
                 summary.rows,
                 out.display()
+            );
+            Ok(())
+        }
+        Command::MomentArms {
+            scene,
+            muscle,
+            coordinate,
+            from,
+            to,
+            steps,
+            zero_pose,
+            out,
+        } => {
+            let summary = musclebench::moment_arms::moment_arms(
+                &musclebench::moment_arms::MomentArmOptions {
+                    scene,
+                    muscle,
+                    coordinate: coordinate.clone(),
+                    from_rad: from,
+                    to_rad: to,
+                    steps,
+                    zero_pose,
+                    out,
+                },
+            )?;
+            if summary.muscles.is_empty() {
+                println!("no muscle's length depends on `{coordinate}`");
+            }
+            println!(
+                "{} muscles about `{coordinate}`, {} rows; wrote {}",
+                summary.muscles.len(),
+                summary.rows,
+                summary
+                    .files
+                    .iter()
+                    .map(|f| f.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             );
             Ok(())
         }
