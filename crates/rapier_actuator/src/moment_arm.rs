@@ -108,7 +108,7 @@ pub enum MomentArmError {
         coordinate: String,
         /// The path's error.
         #[source]
-        source: ActuatorError,
+        source: Box<ActuatorError>,
     },
 }
 
@@ -281,7 +281,7 @@ impl MusclePath {
         .map_err(|source| MomentArmError::Path {
             muscle: muscle.to_string(),
             coordinate: axis.coordinate.clone(),
-            source,
+            source: Box::new(source),
         })?;
         Ok(PathMomentArm {
             length_m: scratch.length_m,
