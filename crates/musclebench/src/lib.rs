@@ -6,6 +6,8 @@
 //! * [`scene`]: a scene file run headless, its probes written as CSV (`musclebench scene`);
 //! * [`run`]: the benchmark of the study (`musclebench run`);
 //! * [`human`]: the human-body sled and fall scenes (`musclebench human`);
+//! * [`moment_arms`]: the muscles' moment arms about a joint coordinate over a range
+//!   (`musclebench moment-arms`);
 //! * [`validity`]: how the commands report muscles that left their model's range.
 //!
 //! ```no_run
@@ -26,6 +28,7 @@
 
 pub mod human;
 pub mod input;
+pub mod moment_arms;
 pub mod run;
 pub mod scene;
 pub mod simulate;

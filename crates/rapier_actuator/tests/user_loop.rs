@@ -39,14 +39,8 @@ fn arm() -> (PhysicsWorld, MuscleSet, RigidBodyHandle) {
     let path = MusclePath::new(
         "flexor",
         vec![
-            PathPoint {
-                body: upper,
-                local_m: DVec3::new(0.01, 0.04, 0.0),
-            },
-            PathPoint {
-                body: forearm,
-                local_m: DVec3::new(0.03, 0.0, 0.0),
-            },
+            PathPoint::fixed(upper, DVec3::new(0.01, 0.04, 0.0)),
+            PathPoint::fixed(forearm, DVec3::new(0.03, 0.0, 0.0)),
         ],
         &world.bodies,
     )
@@ -388,18 +382,9 @@ fn point_forces_are_readable_after_initialisation() {
     let path = MusclePath::new(
         "m",
         vec![
-            PathPoint {
-                body: ground,
-                local_m: DVec3::ZERO,
-            },
-            PathPoint {
-                body: pulley,
-                local_m: DVec3::new(0.03, 0.04, 0.0),
-            },
-            PathPoint {
-                body: mass,
-                local_m: DVec3::new(0.06, 0.0, 0.0),
-            },
+            PathPoint::fixed(ground, DVec3::ZERO),
+            PathPoint::fixed(pulley, DVec3::new(0.03, 0.04, 0.0)),
+            PathPoint::fixed(mass, DVec3::new(0.06, 0.0, 0.0)),
         ],
         &world.bodies,
     )

@@ -44,8 +44,8 @@
 //! let path = MusclePath::new(
 //!     "soleus",
 //!     vec![
-//!         PathPoint { body: ground, local_m: DVec3::new(-start_length, 0.0, 0.0) },
-//!         PathPoint { body: carriage, local_m: DVec3::ZERO },
+//!         PathPoint::fixed(ground, DVec3::new(-start_length, 0.0, 0.0)),
+//!         PathPoint::fixed(carriage, DVec3::ZERO),
 //!     ],
 //!     &world.bodies,
 //! )?;
