@@ -4,7 +4,7 @@
 //! viewer (`pip install rerun-sdk==0.36.3; rerun hanging_arm.rrd`).
 
 use muscle::stepping::ControlKind;
-use muscle::{ModelKind, ModelOptions, build_model, params::ParameterFile};
+use muscle::{ModelId, ModelOptions, build_model, params::ParameterFile};
 use rapier_actuator::record::{RecordView, SceneRecorder};
 use rapier_actuator::skeleton::{JointModel, Skeleton};
 use rapier_actuator::{ControlSource, MuscleActuator, MusclePath, MuscleSet, PathPoint, Waveform};
@@ -27,7 +27,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     // An elbow flexor: from the front of the upper arm to the front of the forearm.
     let params = ParameterFile::load(workspace_dir().join("models/catsoleus/hl2002.toml"))?;
-    let model = build_model(ModelKind::Vexat, &params, &ModelOptions::default())?;
+    let model = build_model(ModelId::VEXAT, &params, &ModelOptions::default())?;
     let path = MusclePath::new(
         "flexor",
         vec![

@@ -20,6 +20,12 @@ pub enum BenchmarkError {
     /// A parameter file failed.
     #[error(transparent)]
     Parameters(#[from] muscle::ParamError),
+    /// The model's registry entry names no benchmark profile.
+    #[error("model `{model}` has no benchmark profile, so the benchmark cannot run it")]
+    NoProfile {
+        /// The model's name.
+        model: String,
+    },
     /// A data file is missing a column or holds a bad value.
     #[error("{file}: {message}")]
     Data {

@@ -14,6 +14,10 @@ pub fn json_number(value: Option<f64>) -> serde_json::Value {
         .map_or(serde_json::Value::Null, serde_json::Value::from)
 }
 
+/// The models the paper reports values for (`paper_results.md`), by name: the reports
+/// compare only these with the paper; for any other model the paper columns stay empty.
+pub const PAPER_MODELS: [&str; 3] = ["mat156", "ehtm", "vexat"];
+
 /// Which trials to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scope {

@@ -57,34 +57,13 @@ impl Color {
     }
 }
 
-/// Colour of the MAT_156 model (Okabe–Ito blue).
-pub const MAT156_COLOR: Color = Color::rgb(0, 114, 178);
-
-/// Colour of the EHTM model (Okabe–Ito vermillion).
-pub const EHTM_COLOR: Color = Color::rgb(213, 94, 0);
-
-/// Colour of the VEXAT model (Okabe–Ito bluish green).
-pub const VEXAT_COLOR: Color = Color::rgb(0, 158, 115);
-
 /// Colour of experimental data (dark grey).
 pub const EXPERIMENT_COLOR: Color = Color::rgb(70, 70, 70);
 
-/// The fixed colour of a model, or of experimental data, by name: `"mat156"`, `"ehtm"`,
-/// `"vexat"`, `"experiment"` (also `"experimental"`, `"data"`). Case, spaces, `_` and `-`
-/// are ignored (`"MAT_156"` works); `None` for any other name.
-pub fn model_color(name: &str) -> Option<Color> {
-    let key: String = name
-        .chars()
-        .filter(char::is_ascii_alphanumeric)
-        .map(|c| c.to_ascii_lowercase())
-        .collect();
-    match key.as_str() {
-        "mat156" => Some(MAT156_COLOR),
-        "ehtm" => Some(EHTM_COLOR),
-        "vexat" => Some(VEXAT_COLOR),
-        "experiment" | "experimental" | "data" => Some(EXPERIMENT_COLOR),
-        _ => None,
-    }
+/// The colour of `model`'s curves: the one of its registry entry ([`muscle::ModelSpec::colour`]).
+pub fn model_color(model: muscle::ModelId) -> Color {
+    let [r, g, b] = model.colour();
+    Color::rgb(r, g, b)
 }
 
 /// How a series is drawn.

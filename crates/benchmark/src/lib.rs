@@ -21,10 +21,10 @@
 //! use benchmark::experiments::active_lengthening::ActiveLengthening;
 //! use benchmark::runner::{RunOptions, run_benchmark};
 //! use benchmark::trial::{ProjectPaths, workspace_root};
-//! use muscle::ModelKind;
+//! use muscle::ModelId;
 //!
 //! let options = RunOptions {
-//!     models: ModelKind::ALL.to_vec(),
+//!     models: ModelId::BUILTIN.to_vec(),
 //!     scope: Scope::Full,
 //!     threads: 2,
 //!     out_dir: "results".into(),

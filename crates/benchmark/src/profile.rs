@@ -2,11 +2,55 @@
 //! reference path lengths of the experiments, the activation or excitation levels the decks
 //! use, and how to read a normalised CE length and velocity from its outputs.
 //!
-//! All values are the operative (deck) values of `protocols.md` §0.3–0.6 and §4.4. A new model
-//! gets its scorecard by adding a [`ModelProfile`] here (see the README, "Adding a model").
+//! A model's profile is data: a TOML file named by its registry entry
+//! ([`muscle::ModelSpec::benchmark_profile`], e.g. `models/profiles/vexat.toml`), read and
+//! validated by [`ModelProfile::load`]. The built-in models' files hold the operative (deck)
+//! values of `protocols.md` §0.3–0.6 and §4.4; a new model brings its own (see the README,
+//! "Adding a model"). The schema:
+//!
+//! ```toml
+//! control_kind = "activation"           # or "excitation"
+//! control_resample_points = 100         # optional: the control curve resampled at this many points
+//! has_tendon = true                     # the path includes an elastic tendon
+//! impedance_variants = ["k3", "k12"]    # variants of the 5 N trials and of the force series
+//! force_length_activation_start_s = 0.999
+//!
+//! [parameter_files]                     # per variant, relative to models/
+//! hl1997 = "catsoleus/hl1997.toml"
+//! hl2002 = "catsoleus/hl2002.toml"
+//! k3 = "catsoleus/k3.toml"
+//! k12 = "catsoleus/k12.toml"
+//!
+//! [maximum_velocity_lo_per_s]           # v_max per variant (k3 and k12 take hl2002's)
+//! hl1997 = 2.8120901
+//! hl2002 = 2.7153955
+//!
+//! [reference_path_length_m]             # §0.4
+//! hl1997 = 0.0717682
+//! hl2002 = 0.0817025
+//! kirsch1994 = 0.0847456
+//!
+//! [levels]                              # control levels of the decks
+//! force_length_submaximal = 0.643424
+//! force_velocity_submaximal = 0.215565
+//! impedance_5n = 0.189182
+//! impedance_force_series = [0.00029, 0.058007, ...]   # ten levels, 1 to 12 N
+//!
+//! [ce_readout]                          # how to read the normalised CE length and velocity
+//! kind = "diagnostics_normalised"       # or "path", or "diagnostics_metres"
+//! length = "ce_length_norm"             # (not for "path") diagnostic or state names
+//! velocity = "ce_velocity_nn"
+//! ```
 
+use std::path::{Path, PathBuf};
+
+use muscle::ParamError;
+use muscle::params::{Bounds, TableReader, parse_toml, read_text};
 use muscle::stepping::ControlKind;
-use muscle::{ModelKind, MuscleInput, MuscleModel};
+use muscle::{ModelId, MuscleInput, MuscleModel};
+
+use crate::error::BenchmarkError;
+use crate::trial::ProjectPaths;
 
 /// The fitted parameter sets of the study (`protocols.md` §0.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -22,13 +66,16 @@ pub enum Variant {
 }
 
 impl Variant {
-    /// The variant's parameter file in `models/catsoleus/`.
-    pub fn parameter_file(self) -> &'static str {
+    /// Every variant.
+    pub const ALL: [Variant; 4] = [Self::Hl1997, Self::Hl2002, Self::K3, Self::K12];
+
+    /// The variant's key in profile files (`hl1997`, `hl2002`, `k3`, `k12`).
+    pub fn key(self) -> &'static str {
         match self {
-            Self::Hl1997 => "catsoleus/hl1997.toml",
-            Self::Hl2002 => "catsoleus/hl2002.toml",
-            Self::K3 => "catsoleus/k3.toml",
-            Self::K12 => "catsoleus/k12.toml",
+            Self::Hl1997 => "hl1997",
+            Self::Hl2002 => "hl2002",
+            Self::K3 => "k3",
+            Self::K12 => "k12",
         }
     }
 
@@ -74,7 +121,7 @@ pub enum ReferenceLength {
 }
 
 /// How a model's normalised CE length and velocity are read (`protocols.md` §0.6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum CeReadout {
     /// The path itself is the CE (rigid tendon, MAT_156): path length over `l_o`, path velocity
     /// over `l_o·v_max`.
@@ -83,16 +130,16 @@ pub enum CeReadout {
     /// states (EHTM).
     DiagnosticsMetres {
         /// Diagnostic or state holding the CE length, m.
-        length: &'static str,
+        length: String,
         /// Diagnostic holding the CE velocity, m/s.
-        velocity: &'static str,
+        velocity: String,
     },
     /// A CE length in `l_o` and a velocity in `l_o·v_max` among the diagnostics (VEXAT).
     DiagnosticsNormalised {
         /// Diagnostic holding the CE length over `l_o`.
-        length: &'static str,
+        length: String,
         /// Diagnostic holding the CE velocity over `l_o·v_max`.
-        velocity: &'static str,
+        velocity: String,
     },
 }
 
@@ -113,7 +160,12 @@ pub struct ControlLevels {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelProfile {
     /// The model.
-    pub kind: ModelKind,
+    pub model: ModelId,
+    /// The file the profile was read from.
+    pub file: PathBuf,
+    /// The parameter file of each variant (in the order of [`Variant::ALL`]), resolved
+    /// against the `models/` directory.
+    pub parameter_files: [PathBuf; 4],
     /// Whether the deck value is the activation or an excitation through the model's
     /// activation dynamics.
     pub control_kind: ControlKind,
@@ -142,73 +194,137 @@ pub struct ModelProfile {
 }
 
 impl ModelProfile {
-    /// The profile of one of the crate's models.
-    pub fn of(kind: ModelKind) -> Self {
-        match kind {
-            ModelKind::Mat156 => Self {
-                kind,
-                control_kind: ControlKind::Excitation,
-                control_resample_points: None,
-                maximum_velocity_hl1997_lo_per_s: 2.8332084,
-                maximum_velocity_hl2002_lo_per_s: 2.7357877,
-                has_tendon: false,
-                reference_path_length_m: [0.0360127, 0.0452658, 0.0452658],
-                impedance_variants: (Variant::Hl2002, Variant::Hl2002),
-                levels: ControlLevels {
-                    force_length_submaximal: 0.643424,
-                    force_velocity_submaximal: 0.215565,
-                    impedance_5n: 0.217577,
-                    impedance_force_series: std::array::from_fn(|k| k as f64 * 0.066496),
-                },
-                ce_readout: CeReadout::Path,
-                force_length_activation_start_s: 0.99,
-            },
-            ModelKind::Ehtm => Self {
-                kind,
-                control_kind: ControlKind::Excitation,
-                control_resample_points: Some(100),
-                maximum_velocity_hl1997_lo_per_s: 2.8332084,
-                maximum_velocity_hl2002_lo_per_s: 2.7357877,
-                has_tendon: true,
-                reference_path_length_m: [0.0717682, 0.0817025, 0.0837985],
-                impedance_variants: (Variant::Hl2002, Variant::Hl2002),
-                levels: ControlLevels {
-                    force_length_submaximal: 0.474191,
-                    force_velocity_submaximal: 0.120740,
-                    impedance_5n: 0.133344,
-                    impedance_force_series: std::array::from_fn(|k| 0.026669 + k as f64 * 0.032595),
-                },
-                ce_readout: CeReadout::DiagnosticsMetres {
-                    length: "contractile_element_length_m",
-                    velocity: "contraction_velocity_m_per_s",
-                },
-                force_length_activation_start_s: 0.99,
-            },
-            ModelKind::Vexat => Self {
-                kind,
-                control_kind: ControlKind::Activation,
-                control_resample_points: Some(100),
-                maximum_velocity_hl1997_lo_per_s: 2.8120901,
-                maximum_velocity_hl2002_lo_per_s: 2.7153955,
-                has_tendon: true,
-                reference_path_length_m: [0.0717682, 0.0817025, 0.0847456],
-                impedance_variants: (Variant::K3, Variant::K12),
-                levels: ControlLevels {
-                    force_length_submaximal: 0.643424,
-                    force_velocity_submaximal: 0.215565,
-                    impedance_5n: 0.189182,
-                    impedance_force_series: [
-                        0.000290, 0.058007, 0.115724, 0.173441, 0.231158, 0.288875, 0.346592,
-                        0.404309, 0.462026, 0.519743,
-                    ],
-                },
-                ce_readout: CeReadout::DiagnosticsNormalised {
-                    length: "ce_length_norm",
-                    velocity: "ce_velocity_nn",
-                },
-                force_length_activation_start_s: 0.999,
-            },
+    /// The profile of `model` from this workspace's `models/` directory.
+    pub fn of(model: ModelId) -> Result<Self, BenchmarkError> {
+        Self::load(model, &ProjectPaths::of_this_workspace().models_dir)
+    }
+
+    /// The profile of `model`: the file its registry entry names, relative to `models_dir`
+    /// (a [`BenchmarkError::NoProfile`] if it names none).
+    pub fn load(model: ModelId, models_dir: &Path) -> Result<Self, BenchmarkError> {
+        let file = model
+            .benchmark_profile()
+            .ok_or_else(|| BenchmarkError::NoProfile {
+                model: model.name().to_string(),
+            })?;
+        Ok(Self::from_file(model, &models_dir.join(file), models_dir)?)
+    }
+
+    /// Reads and validates the profile of `model` in `file`; its parameter files are resolved
+    /// against `models_dir`. Every error names the file, table and field.
+    pub fn from_file(model: ModelId, file: &Path, models_dir: &Path) -> Result<Self, ParamError> {
+        let root = parse_toml(&read_text(file)?, file)?;
+        let mut top = TableReader::new(file, "", &root);
+        let control_kind = match top.one_of("control_kind", &["activation", "excitation"])? {
+            "activation" => ControlKind::Activation,
+            _ => ControlKind::Excitation,
+        };
+        let control_resample_points = if top.contains("control_resample_points") {
+            Some(top.number("control_resample_points", Bounds::Within(2.0, 1e6))? as usize)
+        } else {
+            None
+        };
+        let has_tendon = top.boolean("has_tendon")?;
+        let variant_keys = Variant::ALL.map(Variant::key);
+        let variant = |reader: &TableReader<'_>, field: &str, key: &str| {
+            Variant::ALL
+                .into_iter()
+                .find(|v| v.key() == key)
+                .ok_or_else(|| reader.not_one_of(field, key, &variant_keys))
+        };
+        let impedance = top.strings("impedance_variants")?;
+        let [fig3, series] = impedance.as_slice() else {
+            return Err(top.length_error("impedance_variants", impedance.len(), "2".into()));
+        };
+        let impedance_variants = (
+            variant(&top, "impedance_variants[0]", fig3)?,
+            variant(&top, "impedance_variants[1]", series)?,
+        );
+        let force_length_activation_start_s =
+            top.number("force_length_activation_start_s", Bounds::NonNegative)?;
+
+        let mut files = top.table("parameter_files")?;
+        let mut parameter_files = Vec::with_capacity(4);
+        for key in variant_keys {
+            parameter_files.push(models_dir.join(files.string(key)?));
         }
+        files.finish()?;
+        let parameter_files: [PathBuf; 4] = parameter_files.try_into().expect("four variants");
+
+        let mut vmax = top.table("maximum_velocity_lo_per_s")?;
+        let maximum_velocity_hl1997_lo_per_s = vmax.number("hl1997", Bounds::Positive)?;
+        let maximum_velocity_hl2002_lo_per_s = vmax.number("hl2002", Bounds::Positive)?;
+        vmax.finish()?;
+
+        let mut reference = top.table("reference_path_length_m")?;
+        let reference_path_length_m = [
+            reference.number("hl1997", Bounds::Positive)?,
+            reference.number("hl2002", Bounds::Positive)?,
+            reference.number("kirsch1994", Bounds::Positive)?,
+        ];
+        reference.finish()?;
+
+        let mut l = top.table("levels")?;
+        let unit = Bounds::Within(0.0, 1.0);
+        let force_length_submaximal = l.number("force_length_submaximal", unit)?;
+        let force_velocity_submaximal = l.number("force_velocity_submaximal", unit)?;
+        let impedance_5n = l.number("impedance_5n", unit)?;
+        let series_levels = l.numbers("impedance_force_series", unit)?;
+        let impedance_force_series: [f64; 10] =
+            series_levels.as_slice().try_into().map_err(|_| {
+                l.length_error("impedance_force_series", series_levels.len(), "10".into())
+            })?;
+        l.finish()?;
+        let levels = ControlLevels {
+            force_length_submaximal,
+            force_velocity_submaximal,
+            impedance_5n,
+            impedance_force_series,
+        };
+
+        let mut c = top.table("ce_readout")?;
+        let kind = c.one_of(
+            "kind",
+            &["path", "diagnostics_metres", "diagnostics_normalised"],
+        )?;
+        let ce_readout = match kind {
+            "path" => CeReadout::Path,
+            _ => {
+                let length = c.string("length")?.to_string();
+                let velocity = c.string("velocity")?.to_string();
+                if kind == "diagnostics_metres" {
+                    CeReadout::DiagnosticsMetres { length, velocity }
+                } else {
+                    CeReadout::DiagnosticsNormalised { length, velocity }
+                }
+            }
+        };
+        c.finish()?;
+        top.finish()?;
+        Ok(Self {
+            model,
+            file: file.to_path_buf(),
+            parameter_files,
+            control_kind,
+            control_resample_points,
+            maximum_velocity_hl1997_lo_per_s,
+            maximum_velocity_hl2002_lo_per_s,
+            has_tendon,
+            reference_path_length_m,
+            impedance_variants,
+            levels,
+            ce_readout,
+            force_length_activation_start_s,
+        })
+    }
+
+    /// The parameter file of `variant`.
+    pub fn parameter_file(&self, variant: Variant) -> &Path {
+        let index = Variant::ALL
+            .iter()
+            .position(|v| *v == variant)
+            .expect("every variant is in Variant::ALL");
+        &self.parameter_files[index]
     }
 
     /// The reference path length `l_R*` of §0.4, m.
@@ -261,7 +377,7 @@ impl ModelProfile {
                 .or_else(|| lookup(model.state_names(), model.state()))
                 .filter(|v| v.is_finite())
         };
-        match self.ce_readout {
+        match &self.ce_readout {
             CeReadout::Path => Some((input.path_length_m / lo, input.path_velocity_m_per_s / vmax)),
             CeReadout::DiagnosticsMetres { length, velocity } => {
                 Some((diagnostic(length)? / lo, diagnostic(velocity)? / vmax))

@@ -7,20 +7,23 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use muscle::ModelKind;
+use muscle::ModelId;
 use rayon::prelude::*;
 
 use crate::data::DataLocation;
 use crate::error::BenchmarkError;
-use crate::experiment::{EvaluationContext, Experiment, ModelRuns, Scope, TrialResult};
+use crate::experiment::{
+    EvaluationContext, Experiment, ModelRuns, PAPER_MODELS, Scope, TrialResult,
+};
 use crate::profile::ModelProfile;
 use crate::trial::{ObserverFactory, ProjectPaths, TrialRecord, TrialSpec, run_trial_observed};
 
 /// Options of a benchmark run.
 #[derive(Debug, Clone)]
 pub struct RunOptions {
-    /// The models, in report order.
-    pub models: Vec<ModelKind>,
+    /// The models, in report order; each needs a benchmark profile
+    /// ([`muscle::ModelSpec::benchmark_profile`]) in [`ProjectPaths::models_dir`].
+    pub models: Vec<ModelId>,
     /// Every trial or the smoke set.
     pub scope: Scope,
     /// Worker threads (at least 1).
@@ -64,8 +67,8 @@ pub fn run_benchmark_observed(
     let profiles: Vec<ModelProfile> = options
         .models
         .iter()
-        .map(|k| ModelProfile::of(*k))
-        .collect();
+        .map(|m| ModelProfile::load(*m, &options.paths.models_dir))
+        .collect::<Result<_, _>>()?;
     // Every trial of every experiment and model, flattened: (experiment, model, spec).
     let mut plan: Vec<(usize, usize, TrialSpec)> = Vec::new();
     for (e, experiment) in experiments.iter().enumerate() {
@@ -103,7 +106,7 @@ pub fn run_benchmark_observed(
                 let file = options
                     .out_dir
                     .join(experiment.key())
-                    .join(run.profile.kind.name())
+                    .join(run.profile.model.name())
                     .join(format!("{}.csv", trial.spec.id));
                 write_file(&file, &trial.record.to_csv())?;
                 files.push(file);
@@ -161,12 +164,29 @@ fn report_header(options: &RunOptions) -> String {
         Scope::Full => "every trial of `protocols.md`",
         Scope::Smoke => "the reduced smoke set (not the full benchmark)",
     };
+    let without_paper: Vec<&str> = options
+        .models
+        .iter()
+        .filter(|m| !PAPER_MODELS.contains(&m.name()))
+        .map(|m| m.name())
+        .collect();
+    let paper = if without_paper.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "- Paper values: the paper reports only {}; for {} every comparison with a paper \
+             value is left empty (`null` where `summary.json` would hold it), the model's own \
+             metrics are all there\n",
+            PAPER_MODELS.join(", "),
+            without_paper.join(", ")
+        )
+    };
     format!(
         "# Muscle-model benchmark report\n\n\
          Reproduction of Millard, Stutzig, Fehr & Siebert (2024), \"A benchmark of muscle models \
          to length changes great and small\": trials run on the one-muscle Rapier rig, analyses of \
          `protocols.md`, the paper's reported values from `paper_results.md`.\n\n\
-         - Models: {}\n- Trials: {scope}\n- Experimental data: {data}\n\n",
+         - Models: {}\n- Trials: {scope}\n- Experimental data: {data}\n{paper}\n",
         models.join(", ")
     )
 }

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use muscle::curves::LinearCurve;
-use muscle::{ModelKind, ModelOptions};
+use muscle::{ModelId, ModelOptions, Registry};
 use rapier_actuator::scene::{DriverSpec, DriverTarget, MuscleSpec, ProbeSpec};
 use rapier_actuator::skeleton::JointModel;
 use rapier_actuator::{Scene, SceneFile, Waveform};
@@ -90,8 +90,8 @@ pub struct TrialSpec {
 
 impl TrialSpec {
     /// The model of the trial.
-    pub fn model(&self) -> ModelKind {
-        self.profile.kind
+    pub fn model(&self) -> ModelId {
+        self.profile.model
     }
 }
 
@@ -219,12 +219,14 @@ pub fn trial_scene(spec: &TrialSpec, paths: &ProjectPaths) -> Result<SceneFile, 
     if let Some(points) = spec.profile.control_resample_points {
         control = control.resampled(points);
     }
-    let parameters = paths.models_dir.join(spec.variant.parameter_file());
+    let parameters = spec.profile.parameter_file(spec.variant).to_path_buf();
     let time_step_s = match spec.rigid_step {
         RigidStep::Coarse(h) => h,
         RigidStep::Reference => {
-            let file = muscle::params::ParameterFile::load(&parameters)?;
-            muscle::build_model(spec.model(), &file, &ModelOptions::default())?
+            let tables = Registry::builtin().including(spec.model());
+            let file = muscle::params::ParameterFile::load_in(&parameters, &tables)?;
+            spec.model()
+                .build(&file, &ModelOptions::default())?
                 .reference_time_step_s()
         }
     };

@@ -16,7 +16,7 @@ use benchmark::experiments::active_lengthening::trials::{
 use benchmark::profile::ModelProfile;
 use benchmark::runner::{RunOptions, run_benchmark};
 use benchmark::trial::{ProjectPaths, TrialRecord, run_trial, workspace_root};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 fn close(a: f64, b: f64, tolerance: f64) -> bool {
     (a - b).abs() <= tolerance
@@ -300,7 +300,7 @@ fn the_onset_of_a_constructed_ramp_is_its_kink_moved_back_over_the_force_rise() 
 fn the_smoke_run_writes_every_required_key_with_finite_model_only_metrics() {
     let out = tempfile::tempdir().expect("temp dir");
     let options = RunOptions {
-        models: ModelKind::ALL.to_vec(),
+        models: ModelId::BUILTIN.to_vec(),
         scope: Scope::Smoke,
         threads: 2,
         out_dir: out.path().to_path_buf(),
@@ -381,7 +381,7 @@ fn the_smoke_run_writes_every_required_key_with_finite_model_only_metrics() {
 fn without_data_the_model_only_metrics_run_and_the_comparisons_are_null_and_listed() {
     let out = tempfile::tempdir().expect("temp dir");
     let options = RunOptions {
-        models: vec![ModelKind::Mat156],
+        models: vec![ModelId::MAT156],
         scope: Scope::Smoke,
         threads: 2,
         out_dir: out.path().to_path_buf(),
@@ -418,9 +418,9 @@ fn without_data_the_model_only_metrics_run_and_the_comparisons_are_null_and_list
 // Independent numbers (protocols.md §6.2 and §6 item 26)
 // ---------------------------------------------------------------------------------------
 
-fn run(kind: ModelKind, trial: &LengtheningTrial) -> TrialRecord {
+fn run(kind: ModelId, trial: &LengtheningTrial) -> TrialRecord {
     run_trial(
-        &trial.spec(&ModelProfile::of(kind)),
+        &trial.spec(&ModelProfile::of(kind).unwrap()),
         &ProjectPaths::of_this_workspace(),
     )
     .expect("trial runs")
@@ -435,7 +435,7 @@ fn vexat_9mm_at_9mmps_reproduces_the_fitted_end_of_ramp_force_and_the_maximum() 
     // §6.2: 36.59 N at 3.37 s (the fitted value, the force at the end of the ramp) and a
     // maximum of 36.75 N, each within 0.5 %.
     let trial = nine_mm_at_nine_mm_per_s();
-    let record = run(ModelKind::Vexat, &trial);
+    let record = run(ModelId::VEXAT, &trial);
     let end = nearest_sample(&record.time_s, trial.timing.end_s).expect("samples");
     let end_of_ramp = record.force_n[end];
     let (_, peak) = maximum(&record.force_n).expect("samples");
@@ -449,7 +449,7 @@ fn vexat_9mm_at_9mmps_reproduces_the_fitted_end_of_ramp_force_and_the_maximum() 
 #[test]
 fn mat156_and_ehtm_9mm_at_9mmps_peak_at_28_to_29_newtons() {
     let trial = nine_mm_at_nine_mm_per_s();
-    for kind in [ModelKind::Mat156, ModelKind::Ehtm] {
+    for kind in [ModelId::MAT156, ModelId::EHTM] {
         let record = run(kind, &trial);
         let (_, peak) = maximum(&record.force_n).expect("samples");
         assert!((28.0..=29.5).contains(&peak), "{kind}: peak {peak} N");
@@ -460,9 +460,9 @@ fn mat156_and_ehtm_9mm_at_9mmps_peak_at_28_to_29_newtons() {
 fn mat156_52mm_crosses_mild_near_1p75_and_never_reaches_rupture() {
     // §6 item 26: mild at about 1.75, major about 1.96, rupture never (levels off at 3.16 f_o).
     let trial = LengtheningTrial::new(TrialKind::Injury, Speed::Fast);
-    let record = run(ModelKind::Mat156, &trial);
+    let record = run(ModelId::MAT156, &trial);
     let f_o = trial
-        .spec(&ModelProfile::of(ModelKind::Mat156))
+        .spec(&ModelProfile::of(ModelId::MAT156).unwrap())
         .variant
         .maximum_isometric_force_n();
     let cross = |threshold| {
@@ -498,7 +498,7 @@ fn full_run_prints_the_summary() {
             .unwrap_or_else(|_| "/tmp/active_lengthening_full".to_string()),
     );
     let options = RunOptions {
-        models: ModelKind::ALL.to_vec(),
+        models: ModelId::BUILTIN.to_vec(),
         scope: Scope::Full,
         threads: std::thread::available_parallelism().map_or(2, |n| n.get()),
         out_dir: out.clone(),

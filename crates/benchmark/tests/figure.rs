@@ -3,9 +3,15 @@
 use std::path::{Path, PathBuf};
 
 use benchmark::figure::{
-    EHTM_COLOR, EXPERIMENT_COLOR, Figure, FigureError, FontError, MAT156_COLOR, Panel, Series,
-    SeriesStyle, TITLE_BAND_PX, VEXAT_COLOR, find_font, model_color,
+    Color, EXPERIMENT_COLOR, Figure, FigureError, FontError, Panel, Series, SeriesStyle,
+    TITLE_BAND_PX, find_font, model_color,
 };
+use muscle::ModelId;
+
+// The built-in models' colours: Okabe–Ito blue, vermillion and bluish green.
+const MAT156_COLOR: Color = Color::rgb(0, 114, 178);
+const EHTM_COLOR: Color = Color::rgb(213, 94, 0);
+const VEXAT_COLOR: Color = Color::rgb(0, 158, 115);
 
 /// The PNG file signature.
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
@@ -266,11 +272,10 @@ fn invalid_range_and_layout_are_errors_and_write_nothing() {
 
 #[test]
 fn every_model_has_its_own_colour() {
-    let colours = ["mat156", "ehtm", "vexat", "experiment"].map(|name| model_color(name).unwrap());
+    let mut colours: Vec<Color> = ModelId::BUILTIN.into_iter().map(model_color).collect();
+    assert_eq!(colours, [MAT156_COLOR, EHTM_COLOR, VEXAT_COLOR]);
+    colours.push(EXPERIMENT_COLOR);
     for (i, a) in colours.iter().enumerate() {
         assert!(colours[i + 1..].iter().all(|b| a != b));
     }
-    assert_eq!(model_color("MAT_156"), Some(MAT156_COLOR));
-    assert_eq!(model_color("VEXAT"), Some(VEXAT_COLOR));
-    assert_eq!(model_color("hill"), None);
 }

@@ -15,7 +15,7 @@ use benchmark::experiments::force_length::{ForceLength, analyse_model, trial_pla
 use benchmark::profile::{ModelProfile, Variant};
 use benchmark::runner::{RunOptions, run_benchmark};
 use benchmark::trial::{ProjectPaths, TrialRecord, run_trial, workspace_root};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 fn close(actual: f64, expected: f64, tolerance: f64, what: &str) {
     assert!(
@@ -33,7 +33,7 @@ fn data_dir() -> std::path::PathBuf {
 
 fn run(scope: Scope, out_dir: &std::path::Path) -> serde_json::Value {
     let options = RunOptions {
-        models: ModelKind::ALL.to_vec(),
+        models: ModelId::BUILTIN.to_vec(),
         scope,
         threads: 2,
         out_dir: out_dir.to_path_buf(),
@@ -100,7 +100,7 @@ fn the_smoke_run_writes_every_key_with_finite_model_only_numbers() {
 fn without_data_the_comparisons_are_null_and_listed_as_skipped() {
     let out = tempfile::tempdir().unwrap();
     let options = RunOptions {
-        models: vec![ModelKind::Mat156],
+        models: vec![ModelId::MAT156],
         scope: Scope::Smoke,
         threads: 2,
         out_dir: out.path().to_path_buf(),
@@ -145,7 +145,7 @@ fn the_full_plan_has_the_protocols_trials() {
     assert_eq!(plan[20].id, "passive_ramp");
     // EHTM sub-maximal: excitation 0 until 0.99 s, 0.474191 at 1.0 s, held to 2.0 s;
     // path n·l_o·cos 7° + l_sT.
-    let spec = trial_spec(&ModelProfile::of(ModelKind::Ehtm), &plan[16]);
+    let spec = trial_spec(&ModelProfile::of(ModelId::EHTM).unwrap(), &plan[16]);
     assert_eq!(spec.control.time_s, vec![0.0, 0.99, 1.0, 2.0]);
     assert_eq!(spec.control.value, vec![0.0, 0.0, 0.474191, 0.474191]);
     close(
@@ -154,7 +154,7 @@ fn the_full_plan_has_the_protocols_trials() {
         1e-7,
         "EHTM path at n = 1.0",
     );
-    let ramp = trial_spec(&ModelProfile::of(ModelKind::Vexat), &plan[20]);
+    let ramp = trial_spec(&ModelProfile::of(ModelId::VEXAT).unwrap(), &plan[20]);
     close(
         ramp.path_length_m.at(1.0),
         1.1 * 0.0476046 + 0.0340783,
@@ -317,7 +317,7 @@ fn a_data_directory_without_the_files_is_an_error_naming_the_file() {
 /// F at λ = 1, a = 1 of ehtm_mat156.md E.4: 57.612861 N).
 #[test]
 fn mat156_at_the_optimum_gives_its_curve_values() {
-    let profile = ModelProfile::of(ModelKind::Mat156);
+    let profile = ModelProfile::of(ModelId::MAT156).unwrap();
     let paths = ProjectPaths::of_this_workspace();
     let plan: Vec<_> = trial_plan(Scope::Full)
         .into_iter()

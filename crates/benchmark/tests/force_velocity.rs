@@ -17,7 +17,7 @@ use benchmark::experiments::force_velocity::trials::{Level, RampTrial, isometric
 use benchmark::profile::{ModelProfile, ReferenceLength, Variant};
 use benchmark::runner::{RunOptions, run_benchmark};
 use benchmark::trial::{ProjectPaths, TrialRecord, run_trial, workspace_root};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 const F_O: f64 = 40.568189;
 
@@ -49,7 +49,7 @@ fn blank_record() -> TrialRecord {
 
 #[test]
 fn the_trial_table_has_every_ramp_at_both_levels() {
-    let profile = ModelProfile::of(ModelKind::Vexat);
+    let profile = ModelProfile::of(ModelId::VEXAT).unwrap();
     let full = ForceVelocity.trials(&profile, Scope::Full);
     assert_eq!(full.len(), 30);
     let ids: HashSet<&str> = full.iter().map(|t| t.id.as_str()).collect();
@@ -70,7 +70,7 @@ fn the_trial_table_has_every_ramp_at_both_levels() {
     assert!((sub.path_length_m.at(0.5) - (reference - 0.004)).abs() < 1e-12);
     assert_eq!(sub.control.at(0.341), 0.0);
     assert_eq!(*sub.control.time_s.last().expect("points"), 4.1);
-    let iso = isometric_spec(&ModelProfile::of(ModelKind::Ehtm), Level::Submaximal);
+    let iso = isometric_spec(&ModelProfile::of(ModelId::EHTM).unwrap(), Level::Submaximal);
     assert!((iso.control.at(1.0) - 0.120740).abs() < 1e-12);
     assert_eq!(iso.variant, Variant::Hl1997);
 
@@ -184,7 +184,7 @@ fn the_smoke_run_writes_the_summary_with_the_required_keys() {
         "the data directory is required: {location:?}"
     );
     let options = RunOptions {
-        models: ModelKind::ALL.to_vec(),
+        models: ModelId::BUILTIN.to_vec(),
         scope: Scope::Smoke,
         threads: 2,
         out_dir: out.path().to_path_buf(),
@@ -236,7 +236,7 @@ fn the_smoke_run_writes_the_summary_with_the_required_keys() {
 fn without_data_the_model_metrics_remain_and_the_comparisons_are_null() {
     let out = tempfile::tempdir().expect("temporary directory");
     let options = RunOptions {
-        models: vec![ModelKind::Ehtm],
+        models: vec![ModelId::EHTM],
         scope: Scope::Smoke,
         threads: 2,
         out_dir: out.path().to_path_buf(),
@@ -267,8 +267,8 @@ fn without_data_the_model_metrics_remain_and_the_comparisons_are_null() {
 
 /// The sub-maximal maximum shortening velocity of `kind` (§2.6) from its 7 sub-maximal
 /// shortening ramps (trials 14–20) and `isometric_sub_max`.
-fn submaximal_vmax_fraction(kind: ModelKind) -> f64 {
-    let profile = ModelProfile::of(kind);
+fn submaximal_vmax_fraction(kind: ModelId) -> f64 {
+    let profile = ModelProfile::of(kind).unwrap();
     let paths = ProjectPaths::of_this_workspace();
     let isometric =
         run_trial(&isometric_spec(&profile, Level::Submaximal), &paths).expect("isometric trial");
@@ -291,8 +291,8 @@ fn submaximal_vmax_fraction(kind: ModelKind) -> f64 {
 #[test]
 fn the_submaximal_maximum_shortening_velocities_match_the_reproduction() {
     let (ehtm, vexat) = std::thread::scope(|scope| {
-        let ehtm = scope.spawn(|| submaximal_vmax_fraction(ModelKind::Ehtm));
-        let vexat = scope.spawn(|| submaximal_vmax_fraction(ModelKind::Vexat));
+        let ehtm = scope.spawn(|| submaximal_vmax_fraction(ModelId::EHTM));
+        let vexat = scope.spawn(|| submaximal_vmax_fraction(ModelId::VEXAT));
         (
             ehtm.join().expect("EHTM thread"),
             vexat.join().expect("VEXAT thread"),
@@ -310,7 +310,7 @@ fn full_run_prints_the_summary() {
         .map(std::path::PathBuf::from)
         .unwrap_or_else(|| std::env::temp_dir().join("force_velocity_full"));
     let options = RunOptions {
-        models: ModelKind::ALL.to_vec(),
+        models: ModelId::BUILTIN.to_vec(),
         scope: Scope::Full,
         threads: std::thread::available_parallelism().map_or(2, |n| n.get()),
         out_dir: out.clone(),

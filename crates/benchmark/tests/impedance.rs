@@ -19,10 +19,10 @@ use benchmark::runner::{RunOptions, run_benchmark};
 use benchmark::trial::{
     ProjectPaths, RigidStep, TrialRecord, TrialSpec, run_trial, workspace_root,
 };
-use muscle::ModelKind;
+use muscle::ModelId;
 use serde_json::Value;
 
-const MODELS: [ModelKind; 3] = [ModelKind::Mat156, ModelKind::Ehtm, ModelKind::Vexat];
+const MODELS: [ModelId; 3] = [ModelId::MAT156, ModelId::EHTM, ModelId::VEXAT];
 
 /// The data directory; the tests that need it fail without it.
 fn data() -> DataLocation {
@@ -38,9 +38,9 @@ fn impedance() -> Impedance {
     Impedance::new(&data()).expect("the stored waveforms load")
 }
 
-fn trial(experiment: &Impedance, kind: ModelKind, id: &str) -> TrialSpec {
+fn trial(experiment: &Impedance, kind: ModelId, id: &str) -> TrialSpec {
     experiment
-        .trials(&ModelProfile::of(kind), Scope::Full)
+        .trials(&ModelProfile::of(kind).unwrap(), Scope::Full)
         .into_iter()
         .find(|t| t.id == id)
         .unwrap_or_else(|| panic!("no trial {id}"))
@@ -50,7 +50,7 @@ fn trial(experiment: &Impedance, kind: ModelKind, id: &str) -> TrialSpec {
 fn the_full_trial_list_has_two_fig3_trials_and_ten_series_trials_per_model() {
     let experiment = impedance();
     let ids: Vec<String> = experiment
-        .trials(&ModelProfile::of(ModelKind::Vexat), Scope::Full)
+        .trials(&ModelProfile::of(ModelId::VEXAT).unwrap(), Scope::Full)
         .into_iter()
         .map(|t| t.id)
         .collect();
@@ -60,7 +60,7 @@ fn the_full_trial_list_has_two_fig3_trials_and_ten_series_trials_per_model() {
     ];
     expected.extend((1..=10).map(|i| format!("impedance_0p8mm_35hz_{i:02}")));
     assert_eq!(ids, expected);
-    let smoke = experiment.trials(&ModelProfile::of(ModelKind::Vexat), Scope::Smoke);
+    let smoke = experiment.trials(&ModelProfile::of(ModelId::VEXAT).unwrap(), Scope::Smoke);
     assert_eq!(smoke.len(), 3);
     for id in &ids {
         assert!(Perturbation::of_trial_id(id).is_some(), "{id}");
@@ -83,7 +83,7 @@ fn the_path_length_is_the_kirsch_length_plus_the_stored_perturbation() {
     // sample_index 500, 501 and 999, at t_i = i · 6.144/2047 s (1.5007327797 s, 1.5037342452 s
     // and 2.9984640938 s as the file prints them).
     let t = |i: f64| i * 6.144 / 2047.0;
-    let vexat = trial(&experiment, ModelKind::Vexat, "impedance_1p6mm_90hz");
+    let vexat = trial(&experiment, ModelId::VEXAT, "impedance_1p6mm_90hz");
     let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
     assert!(close(
         vexat.path_length_m.at(t(500.0)),
@@ -101,12 +101,12 @@ fn the_path_length_is_the_kirsch_length_plus_the_stored_perturbation() {
     ));
     // Zero padding at the start: the nominal length.
     assert!(close(vexat.path_length_m.at(0.0), 0.0847456));
-    let mat156 = trial(&experiment, ModelKind::Mat156, "impedance_1p6mm_15hz");
+    let mat156 = trial(&experiment, ModelId::MAT156, "impedance_1p6mm_15hz");
     assert!(close(
         mat156.path_length_m.at(t(999.0)),
         0.0452658 + 0.3417641410e-3
     ));
-    let ehtm = trial(&experiment, ModelKind::Ehtm, "impedance_0p8mm_35hz_01");
+    let ehtm = trial(&experiment, ModelId::EHTM, "impedance_0p8mm_35hz_01");
     assert!(close(
         ehtm.path_length_m.at(t(500.0)),
         0.0837985 - 0.03132038774e-3
@@ -117,7 +117,7 @@ fn the_path_length_is_the_kirsch_length_plus_the_stored_perturbation() {
     assert_eq!(vexat.control.time_s, vec![0.0, 6.144]);
     assert_eq!(vexat.control.value, vec![0.189182, 0.189182]);
     assert_eq!(vexat.variant, benchmark::profile::Variant::K3);
-    let vexat_series = trial(&experiment, ModelKind::Vexat, "impedance_0p8mm_35hz_10");
+    let vexat_series = trial(&experiment, ModelId::VEXAT, "impedance_0p8mm_35hz_10");
     assert_eq!(vexat_series.variant, benchmark::profile::Variant::K12);
     assert_eq!(vexat_series.control.value, vec![0.519743, 0.519743]);
     assert_eq!(ehtm.variant, benchmark::profile::Variant::Hl2002);
@@ -167,7 +167,7 @@ fn an_ideal_spring_damper_is_identified_for_every_perturbation() {
         "impedance_1p6mm_15hz",
         "impedance_0p8mm_35hz_05",
     ] {
-        let spec = trial(&experiment, ModelKind::Vexat, id);
+        let spec = trial(&experiment, ModelId::VEXAT, id);
         let synthetic = spring_damper_trial(spec, 5.0, 5000.0, 50.0);
         let result = analyse_trial(&synthetic, 0.5).expect("the synthetic record analyses");
         // F0 is row 84 (1-based) of the record, t = 0.249 s, inside the zero padding.
@@ -188,13 +188,13 @@ fn the_series_rmse_is_the_offset_from_the_reference_lines() {
     // Ten synthetic trials at F_i = 1 … 10 N whose K and D lie δ = 0.5 N/mm and
     // ε = 0.01 N s/mm above and below the reference lines alternately: RMSE δ and ε.
     let experiment = impedance();
-    let profile = ModelProfile::of(ModelKind::Ehtm);
+    let profile = ModelProfile::of(ModelId::EHTM).unwrap();
     let (delta, epsilon) = (0.5, 0.01);
     let trials = (0..10)
         .map(|i| {
             let spec = trial(
                 &experiment,
-                ModelKind::Ehtm,
+                ModelId::EHTM,
                 &format!("impedance_0p8mm_35hz_{:02}", i + 1),
             );
             let force = (i + 1) as f64;
@@ -341,7 +341,7 @@ fn without_data_there_are_no_trials_and_every_metric_is_null() {
     assert!(experiment.waveforms().is_err());
     assert!(
         experiment
-            .trials(&ModelProfile::of(ModelKind::Vexat), Scope::Full)
+            .trials(&ModelProfile::of(ModelId::VEXAT).unwrap(), Scope::Full)
             .is_empty()
     );
     let out = tempfile::tempdir().expect("temp dir");
@@ -388,14 +388,14 @@ fn a_data_directory_without_the_waveforms_is_an_error_naming_the_file() {
 /// Runs the 1.6 mm trials `perturbations` of every model of `kinds` in parallel and analyses
 /// them against Kirsch Fig 3: `(model, perturbation, VAF, lowest coherent Hz)`.
 fn run_fig3_trials(
-    kinds: &[ModelKind],
+    kinds: &[ModelId],
     perturbations: &[Perturbation],
     threshold: f64,
-) -> Vec<(ModelKind, Perturbation, f64, f64)> {
+) -> Vec<(ModelId, Perturbation, f64, f64)> {
     let experiment = impedance();
     let kirsch = KirschData::read(data().dir().expect("checked")).expect("reads");
     let paths = ProjectPaths::of_this_workspace();
-    let jobs: Vec<(ModelKind, Perturbation)> = kinds
+    let jobs: Vec<(ModelId, Perturbation)> = kinds
         .iter()
         .flat_map(|k| perturbations.iter().map(move |p| (*k, *p)))
         .collect();
@@ -440,10 +440,10 @@ fn the_fig3_trials_reproduce_the_papers_vaf_and_lowest_coherent_frequency() {
     // (MAT156/EHTM/VEXAT); 15 Hz VAF 77/38/69 %, all of 4–15 Hz coherent. Protocols §6.1:
     // a faithful implementation lands within 10 % and in the paper's bins.
     let start = Instant::now();
-    let paper = |kind: ModelKind| match kind {
-        ModelKind::Mat156 => (0.63, 28.0, 0.77),
-        ModelKind::Ehtm => (0.60, 12.4, 0.38),
-        ModelKind::Vexat => (0.86, 4.0, 0.69),
+    let paper = |kind: ModelId| match kind.name() {
+        "mat156" => (0.63, 28.0, 0.77),
+        "ehtm" => (0.60, 12.4, 0.38),
+        _ => (0.86, 4.0, 0.69),
     };
     let results = run_fig3_trials(
         &MODELS,
@@ -475,7 +475,7 @@ fn the_paper_text_threshold_moves_the_lowest_coherent_frequencies_to_34p5_hz() {
     // Protocols §6.1: with 0.67 the MAT156 and EHTM 90 Hz lowest coherent frequencies move
     // to 34.5 Hz (bin 53).
     let results = run_fig3_trials(
-        &[ModelKind::Mat156, ModelKind::Ehtm],
+        &[ModelId::MAT156, ModelId::EHTM],
         &[Perturbation::Wide1p6mm90Hz],
         PAPER_COHERENCE_THRESHOLD,
     );

@@ -8,11 +8,11 @@ use benchmark::profile::{ModelProfile, ReferenceLength, Variant};
 use benchmark::trial::{ProjectPaths, RigidStep, Schedule, TrialRecord, TrialSpec, run_trial};
 use muscle::params::ParameterFile;
 use muscle::stepping::{ReferenceStepping, Trajectory};
-use muscle::{ModelKind, ModelOptions, build_model};
+use muscle::{ModelId, ModelOptions, build_model};
 
 /// HL2002, 9 mm at 9 mm/s (protocols.md §3.1–3.2), as the decks define it.
-fn stretch_9mm_9mmps(kind: ModelKind) -> TrialSpec {
-    let profile = ModelProfile::of(kind);
+fn stretch_9mm_9mmps(kind: ModelId) -> TrialSpec {
+    let profile = ModelProfile::of(kind).unwrap();
     let l0 = profile.reference_path_length(ReferenceLength::Hl2002);
     TrialSpec {
         id: "ramp_9mm_9mmps".into(),
@@ -34,8 +34,7 @@ fn stretch_9mm_9mmps(kind: ModelKind) -> TrialSpec {
 
 /// The model alone at its reference step on the trial's input, sampled at the output interval.
 fn reference_forces(spec: &TrialSpec) -> Vec<(f64, f64)> {
-    let paths = ProjectPaths::of_this_workspace();
-    let file = ParameterFile::load(paths.models_dir.join(spec.variant.parameter_file())).unwrap();
+    let file = ParameterFile::load(spec.profile.parameter_file(spec.variant)).unwrap();
     let mut model = build_model(spec.model(), &file, &ModelOptions::default()).unwrap();
     // One time grid holding both schedules' breakpoints.
     let mut times: Vec<f64> = spec
@@ -86,7 +85,7 @@ fn assert_matches_reference(record: &TrialRecord, reference: &[(f64, f64)]) {
 #[test]
 fn every_model_on_the_rig_matches_its_reference_stepping() {
     let paths = ProjectPaths::of_this_workspace();
-    for kind in ModelKind::ALL {
+    for kind in ModelId::BUILTIN {
         let spec = stretch_9mm_9mmps(kind);
         let record = run_trial(&spec, &paths).unwrap();
         assert_matches_reference(&record, &reference_forces(&spec));
@@ -102,7 +101,7 @@ fn every_model_on_the_rig_matches_its_reference_stepping() {
 #[test]
 fn vexat_9mm_stretch_reproduces_the_fitted_end_of_ramp_force_and_the_peak() {
     let record = run_trial(
-        &stretch_9mm_9mmps(ModelKind::Vexat),
+        &stretch_9mm_9mmps(ModelId::VEXAT),
         &ProjectPaths::of_this_workspace(),
     )
     .unwrap();

@@ -9,7 +9,7 @@ use muscle::ehtm::EhtmParams;
 use muscle::mat156::Mat156Params;
 use muscle::params::ParameterFile;
 use muscle::vexat::VexatParams;
-use muscle::{Control, ModelKind, ModelOptions, MuscleInput, build_model};
+use muscle::{Control, ModelId, ModelOptions, MuscleInput, build_model};
 
 fn committed_files() -> Vec<ParameterFile> {
     let names = toml_files_in(&models_dir());
@@ -60,7 +60,7 @@ fn every_file_builds_every_model_which_starts_and_steps() {
     for file in committed_files() {
         let name = file.path().display().to_string();
         let length = EhtmParams::from_file(&file).unwrap().initial_path_length_m;
-        for kind in ModelKind::ALL {
+        for kind in ModelId::BUILTIN {
             let mut model = build_model(kind, &file, &ModelOptions::default())
                 .unwrap_or_else(|e| panic!("{name}: {kind}: {e}"));
             let dt = model.reference_time_step_s();

@@ -9,7 +9,7 @@ use muscle::ehtm::{ActivationDynamics, EhtmParams};
 use muscle::mat156::Mat156Params;
 use muscle::params::ParameterFile;
 use muscle::vexat::VexatParams;
-use muscle::{Control, ModelKind, ModelOptions, MuscleInput, build_model};
+use muscle::{Control, ModelId, ModelOptions, MuscleInput, build_model};
 
 struct Loaded {
     file: ParameterFile,
@@ -36,7 +36,7 @@ fn near(a: f64, b: f64, rel: f64, what: &str) {
 
 /// The MAT_156 force at `length` (m), at rest (activation 0): PIS·SSP(λ).
 fn mat156_passive_force_n(file: &ParameterFile, length: f64) -> f64 {
-    let mut model = build_model(ModelKind::Mat156, file, &ModelOptions::default()).unwrap();
+    let mut model = build_model(ModelId::MAT156, file, &ModelOptions::default()).unwrap();
     model
         .initialize(&MuscleInput {
             time_s: 0.0,

@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunSpec};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 fn sled(c: &mut Criterion) {
     let path = concat!(
@@ -12,7 +12,7 @@ fn sled(c: &mut Criterion) {
     );
     let mut group = c.benchmark_group("human");
     group.sample_size(10);
-    for model in ModelKind::ALL {
+    for model in ModelId::BUILTIN {
         group.bench_function(format!("sled_2g5_300ms_{model}_braced"), |b| {
             b.iter(|| {
                 let file = HumanSceneFile::load(path).unwrap();

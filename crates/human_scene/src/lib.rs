@@ -5,7 +5,7 @@
 //! * [`body`]: the 14-segment body of `scenes/human/body.urdf` as one Rapier multibody with
 //!   spherical and revolute joints limited to the ranges of `joints.toml`, posed.
 //! * [`muscles`]: the 70 muscles of `muscles.toml` as `rapier_actuator` path actuators, every
-//!   one with the same model ([`muscle::ModelKind`]) and its parameter file of `models/human/`.
+//!   one with the same model ([`muscle::ModelId`]) and its parameter file of `models/human/`.
 //! * [`control`]: the control modes ([`ControlMode`]) and their one activation law;
 //!   [`posture`]: the per-muscle levels at which the muscles hold the initial posture.
 //! * [`sled`], [`band`], [`fall`], [`hip_contact`]: the sled with its pulse, seat and belts;
@@ -16,12 +16,12 @@
 //!
 //! ```no_run
 //! use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunSpec};
-//! use muscle::ModelKind;
+//! use muscle::ModelId;
 //!
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let file = HumanSceneFile::load("scenes/human/sled_2g5.toml")?;
 //! let spec = RunSpec {
-//!     model: ModelKind::Vexat,
+//!     model: ModelId::VEXAT,
 //!     control: ControlMode::Braced,
 //!     settings: ControlSettings::default(),
 //! };

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use human_body::{MusclePoint, MuscleSet as MuscleSetFile};
-use muscle::{Control, ModelKind, ModelOptions, build_model};
+use muscle::{Control, ModelId, ModelOptions, build_model};
 use rapier_actuator::{
     ControlSource, CoordinateKind, CoordinateTable, MuscleActuator, MuscleHandle, MusclePath,
     MuscleSet, PathCoordinate, PathPoint, PointRule, ZxyAngle,
@@ -87,7 +87,7 @@ pub fn build_muscles(
     set: &MuscleSetFile,
     file: &Path,
     models: &Path,
-    model: ModelKind,
+    model: ModelId,
     body: &Body,
     world: &PhysicsWorld,
     muscles: &mut MuscleSet,

@@ -38,7 +38,7 @@
 
 use std::path::Path;
 
-use muscle::{Control, ModelKind, ModelOptions, MuscleInput, build_model};
+use muscle::{Control, ModelId, ModelOptions, MuscleInput, build_model};
 use nalgebra::{DMatrix, DVector};
 use rapier_actuator::convert::pose_to_f64;
 use rapier_actuator::{BodyMotion, MuscleSet, PathKinematics};
@@ -197,7 +197,7 @@ pub fn postural_levels(
     world: &PhysicsWorld,
     muscles: &MuscleSet,
     body_muscles: &[BodyMuscle],
-    model: ModelKind,
+    model: ModelId,
     targets: TargetLevels,
 ) -> Result<PosturalLevels, HumanSceneError> {
     let gravity_m_per_s2 = world.gravity.as_dvec3();
@@ -332,7 +332,7 @@ pub fn postural_levels(
 /// at that length for [`SETTLE_S`], N.
 fn held_forces(
     parameters: &Path,
-    model: ModelKind,
+    model: ModelId,
     options: &ModelOptions,
     length_m: f64,
     muscle: &str,

@@ -10,7 +10,7 @@
 
 use std::path::PathBuf;
 
-use muscle::{Control, ModelKind};
+use muscle::{Control, ModelId};
 use rapier_actuator::convert::{PoseF64, pose_to_f64};
 use rapier_actuator::coordinate::twist_angle;
 use rapier_actuator::{ControlSource, MuscleSet};
@@ -48,7 +48,7 @@ pub trait RunObserver: Send {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSpec {
     /// The muscle model of all 70 muscles.
-    pub model: ModelKind,
+    pub model: ModelId,
     /// The control mode.
     pub control: ControlMode,
     /// The control levels and constants.
@@ -103,7 +103,7 @@ pub struct RunResult {
     /// The scene's name.
     pub scene: String,
     /// The model.
-    pub model: ModelKind,
+    pub model: ModelId,
     /// The control mode.
     pub control: ControlMode,
     /// The summary quantities.

@@ -9,14 +9,14 @@ use human_scene::batch::{PlannedRun, run_all};
 use human_scene::body::RANGE_TOLERANCE_RAD;
 use human_scene::metrics::Metrics;
 use human_scene::{ControlMode, ControlSettings, RunSpec};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 #[test]
 fn every_scene_model_and_control_mode() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/human");
     let mut plan = Vec::new();
     for scene in ["sled_2g5", "sled_5g", "fall_sideways", "fall_backward"] {
-        for model in ModelKind::ALL {
+        for model in ModelId::BUILTIN {
             for control in ControlMode::ALL {
                 plan.push(PlannedRun {
                     scene: dir.join(format!("{scene}.toml")),

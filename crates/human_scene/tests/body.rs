@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use human_scene::body::Body;
 use human_scene::muscles::{build_muscles, read_muscle_set};
 use human_scene::scene_file::PostureAngle;
-use muscle::ModelKind;
+use muscle::ModelId;
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{BodyMotion, MuscleSet, PathKinematics};
 use rapier3d::math::glamx::glam::DVec3;
@@ -90,7 +90,7 @@ fn length(muscle: &str, joint: &str, ball: bool, index: usize, q: f64) -> f64 {
         &set,
         &dir.join("muscles.toml"),
         &dir.join("../../models/human"),
-        ModelKind::Mat156,
+        ModelId::MAT156,
         &body,
         &world,
         &mut muscles,

@@ -8,7 +8,7 @@ use human_scene::control::Controller;
 use human_scene::posture::Support;
 use human_scene::scene_file::SceneEvent;
 use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunSpec};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 fn scene(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/human/{name}.toml"))
@@ -25,7 +25,7 @@ fn seated_without_pulse() -> HumanSceneFile {
 }
 
 /// The largest forward or backward excursion of the head centre of mass over the 0.3 s, m.
-fn head_drift_m(model: ModelKind, control: ControlMode, hold_posture: bool) -> f64 {
+fn head_drift_m(model: ModelId, control: ControlMode, hold_posture: bool) -> f64 {
     let settings = ControlSettings {
         hold_posture,
         ..ControlSettings::default()
@@ -51,12 +51,12 @@ fn the_seated_body_holds_its_head_up() {
     // Without a pulse, a held posture keeps the head within 5 mm for 0.3 s; the uniform levels
     // let it sink forward by centimetres (the lower neck folds under the head's weight).
     for control in [ControlMode::Relaxed, ControlMode::Braced] {
-        let held = head_drift_m(ModelKind::Vexat, control, true);
+        let held = head_drift_m(ModelId::VEXAT, control, true);
         assert!(held < 5e-3, "{control}: held {held}");
-        let uniform = head_drift_m(ModelKind::Vexat, control, false);
+        let uniform = head_drift_m(ModelId::VEXAT, control, false);
         assert!(uniform > 2e-2, "{control}: uniform {uniform}");
     }
-    for model in [ModelKind::Mat156, ModelKind::Ehtm] {
+    for model in [ModelId::MAT156, ModelId::EHTM] {
         let held = head_drift_m(model, ControlMode::Relaxed, true);
         assert!(held < 5e-3, "{model}: held {held}");
     }
@@ -65,7 +65,7 @@ fn the_seated_body_holds_its_head_up() {
 #[test]
 fn levels_meet_the_balance_near_the_modes_levels() {
     let settings = ControlSettings::default();
-    for model in ModelKind::ALL {
+    for model in ModelId::BUILTIN {
         for control in [ControlMode::Relaxed, ControlMode::Braced] {
             let spec = RunSpec {
                 model,

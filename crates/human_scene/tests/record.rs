@@ -8,7 +8,7 @@ use std::path::Path;
 use human_scene::record::HumanRecorder;
 use human_scene::run::RunObserver;
 use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunSpec};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 fn entities(path: &Path) -> BTreeMap<String, usize> {
     let reader = std::io::BufReader::new(std::fs::File::open(path).unwrap());
@@ -28,7 +28,7 @@ fn record(scene: &str, steps: usize, every: usize) -> (tempfile::TempDir, std::p
     )
     .unwrap();
     let spec = RunSpec {
-        model: ModelKind::Mat156,
+        model: ModelId::MAT156,
         control: ControlMode::Relaxed,
         settings: ControlSettings::default(),
     };

@@ -9,7 +9,7 @@ use human_scene::batch::{PlannedRun, run_all};
 use human_scene::body::RANGE_TOLERANCE_RAD;
 use human_scene::metrics::{Metrics, SledMetrics};
 use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunResult, RunSpec};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 fn scene(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/human/{name}.toml"))
@@ -17,7 +17,7 @@ fn scene(name: &str) -> PathBuf {
 
 fn spec(control: ControlMode) -> RunSpec {
     RunSpec {
-        model: ModelKind::Vexat,
+        model: ModelId::VEXAT,
         control,
         settings: ControlSettings::default(),
     }

@@ -1,6 +1,6 @@
 //! Error types of the crate: [`ParamError`] for parameter and curve files, [`ModelError`] for
 //! bad inputs and non-finite results while a model steps, [`TrajectoryError`] for prescribed
-//! input histories.
+//! input histories, [`RegistryError`] for a model that cannot be registered.
 
 use std::path::PathBuf;
 
@@ -85,6 +85,20 @@ pub enum ParamError {
         /// The offending value.
         value: f64,
         /// The allowed range in words.
+        expected: String,
+    },
+    /// A string that is not one of the values the field accepts (e.g. a model name).
+    #[error("{file}: {table} `{field}` = \"{found}\" is not one of {expected}")]
+    NotOneOf {
+        /// The file.
+        file: PathBuf,
+        /// The table.
+        table: String,
+        /// The field.
+        field: String,
+        /// The string found.
+        found: String,
+        /// The accepted values, comma separated.
         expected: String,
     },
     /// A curve abscissa smaller than the one before it.
@@ -205,5 +219,24 @@ pub enum TrajectoryError {
     Stepping {
         /// Why.
         reason: String,
+    },
+}
+
+/// A model that cannot join a [`crate::registry::Registry`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum RegistryError {
+    /// A model of that name is already registered.
+    #[error("a model called `{name}` is already registered")]
+    DuplicateName {
+        /// The name.
+        name: String,
+    },
+    /// The name cannot name a model.
+    #[error("`{name}` cannot name a model: {reason}")]
+    InvalidName {
+        /// The name.
+        name: String,
+        /// Why not.
+        reason: &'static str,
     },
 }

@@ -11,7 +11,8 @@
 //! * [`vexat`]: the VEXAT model, viscoelastic cross-bridges and active titin, as LS-DYNA user
 //!   material 43 (`vexat.md`).
 //!
-//! All three implement the same [`MuscleModel`] trait; [`build_model`] builds one by name.
+//! All three implement the same [`MuscleModel`] trait and are declared once each, with their
+//! names, colours and builders, in the [`registry`]; code outside the crate registers more.
 //!
 //! A model sees a path length, a lengthening velocity and a control (activation or excitation)
 //! and returns the tension along the path ([`model`]). [`stepping`] drives a model with a
@@ -55,6 +56,6 @@ pub mod registry;
 pub mod stepping;
 pub mod vexat;
 
-pub use error::{ModelError, ParamError, TrajectoryError};
+pub use error::{ModelError, ParamError, RegistryError, TrajectoryError};
 pub use model::{Control, MuscleInput, MuscleModel, MuscleOutput};
-pub use registry::{Initialization, ModelKind, ModelOptions, build_model};
+pub use registry::{Initialization, ModelId, ModelOptions, ModelSpec, Registry, build_model};

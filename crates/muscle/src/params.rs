@@ -24,12 +24,10 @@ use std::path::{Path, PathBuf};
 
 use crate::curves::{LinearCurve, LinearCurveError};
 use crate::error::ParamError;
+use crate::registry::Registry;
 
 /// Keys allowed at the top level of a parameter file besides the model tables.
-const TOP_LEVEL_FIELDS: &[&str] = &["description", "variant"];
-
-/// Names of the model tables a parameter file may hold.
-pub const MODEL_TABLES: &[&str] = &["mat156", "ehtm", "vexat"];
+const TOP_LEVEL_FIELDS: &[&str] = crate::registry::RESERVED_NAMES;
 
 /// A parsed parameter file.
 #[derive(Debug, Clone)]
@@ -56,26 +54,45 @@ pub fn parse_toml(text: &str, path: &Path) -> Result<toml::Table, ParamError> {
 }
 
 impl ParameterFile {
-    /// Reads and parses `path`, and checks its top-level keys.
+    /// Reads and parses `path`, and checks its top-level keys: the tables of the built-in
+    /// models are accepted ([`Registry::builtin`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ParamError> {
-        let path = path.as_ref();
-        Self::parse(&read_text(path)?, path)
+        Self::load_in(path, &Registry::builtin())
     }
 
-    /// Parses `text` as the contents of the file `path` (used in messages).
+    /// Reads and parses `path`; the tables of the models of `registry` are accepted.
+    pub fn load_in(path: impl AsRef<Path>, registry: &Registry) -> Result<Self, ParamError> {
+        let path = path.as_ref();
+        Self::parse_in(&read_text(path)?, path, registry)
+    }
+
+    /// Parses `text` as the contents of the file `path` (used in messages); the tables of the
+    /// built-in models are accepted.
     pub fn parse(text: &str, path: impl Into<PathBuf>) -> Result<Self, ParamError> {
+        Self::parse_in(text, path, &Registry::builtin())
+    }
+
+    /// Parses `text` as the contents of the file `path` (used in messages): the top level
+    /// holds `description`, `variant` and tables named after models of `registry`, nothing
+    /// else.
+    pub fn parse_in(
+        text: &str,
+        path: impl Into<PathBuf>,
+        registry: &Registry,
+    ) -> Result<Self, ParamError> {
         let path = path.into();
         let root = parse_toml(text, &path)?;
         let file = Self { path, root };
         let mut top = TableReader::new(&file.path, "", &file.root);
         top.string("description")?;
         top.string("variant")?;
+        let models = registry.names();
         for key in file.root.keys() {
-            if MODEL_TABLES.contains(&key.as_str()) {
+            if models.contains(&key.as_str()) {
                 top.mark_used(key);
             }
         }
-        top.finish_with_expected(&[TOP_LEVEL_FIELDS, MODEL_TABLES].concat())?;
+        top.finish_with_expected(&[TOP_LEVEL_FIELDS, models.as_slice()].concat())?;
         Ok(file)
     }
 
@@ -231,6 +248,28 @@ impl<'a> TableReader<'a> {
             field: field.to_string(),
             value,
             expected: expected.into(),
+        }
+    }
+
+    /// A [`ParamError::NotOneOf`] for `field` of this table: the string `found` is none of
+    /// `expected`.
+    pub fn not_one_of(&self, field: &str, found: &str, expected: &[&str]) -> ParamError {
+        ParamError::NotOneOf {
+            file: self.file.to_path_buf(),
+            table: self.label(),
+            field: field.to_string(),
+            found: found.to_string(),
+            expected: expected.join(", "),
+        }
+    }
+
+    /// A required string that must be one of `expected`.
+    pub fn one_of(&mut self, field: &str, expected: &[&str]) -> Result<&'a str, ParamError> {
+        let value = self.string(field)?;
+        if expected.contains(&value) {
+            Ok(value)
+        } else {
+            Err(self.not_one_of(field, value, expected))
         }
     }
 
@@ -517,6 +556,44 @@ mod tests {
                 .to_string(),
             "test.toml: [mat156.d] `y` has 1 elements, expected 2 (as `x`)"
         );
+    }
+
+    #[test]
+    fn string_choice() {
+        let f = file(&format!(
+            "{HEAD}[mat156]\nkind = \"foo\"\nside = \"left\"\n"
+        ))
+        .unwrap();
+        let mut t = f.model_table("mat156").unwrap();
+        assert_eq!(t.one_of("side", &["left", "right"]).unwrap(), "left");
+        assert_eq!(
+            t.one_of("kind", &["left", "right"])
+                .unwrap_err()
+                .to_string(),
+            "test.toml: [mat156] `kind` = \"foo\" is not one of left, right"
+        );
+    }
+
+    #[test]
+    fn tables_follow_the_registry() {
+        use crate::registry::{ModelId, ModelSpec};
+        static HILL: ModelSpec = ModelSpec {
+            name: "hill",
+            display_name: "Hill",
+            colour: [0, 0, 0],
+            build: |file, options| ModelId::MAT156.build(file, options),
+            benchmark_profile: None,
+        };
+        let text = format!("{HEAD}[hill]\na = 1\n");
+        let err = file(&text).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "test.toml: top level unknown field `hill` (expected one of: description, variant, \
+             mat156, ehtm, vexat)"
+        );
+        let registry = Registry::builtin().with(ModelId::new(&HILL)).unwrap();
+        let f = ParameterFile::parse_in(&text, "test.toml", &registry).unwrap();
+        assert!(f.has_model("hill"));
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 use muscle::ehtm::{ActivationDynamics, DerivedConstants, EhtmParams};
 use muscle::params::ParameterFile;
-use muscle::registry::{ModelKind, ModelOptions, build_model};
+use muscle::registry::{ModelId, ModelOptions, build_model};
 use serde_json::Value;
 
 fn model_file(variant: &str) -> String {
@@ -113,7 +113,7 @@ fn tables_equal_the_spec() {
 #[test]
 fn the_registry_builds_the_ehtm() {
     let file = ParameterFile::load(model_file("hl2002")).unwrap();
-    let model = build_model(ModelKind::Ehtm, &file, &ModelOptions::default())
+    let model = build_model(ModelId::EHTM, &file, &ModelOptions::default())
         .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(model.name(), "ehtm");
     assert_eq!(model.reference_time_step_s(), 5e-5);

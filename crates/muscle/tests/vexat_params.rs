@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use muscle::params::ParameterFile;
-use muscle::registry::{Initialization, ModelKind, ModelOptions, build_model};
+use muscle::registry::{Initialization, ModelId, ModelOptions, build_model};
 use muscle::vexat::{Animal, VexatConstants, VexatParams};
 use serde_json::Value;
 
@@ -171,7 +171,7 @@ fn derived_constants() {
 fn the_registry_builds_the_model() {
     let file = ParameterFile::load(catsoleus("hl2002.toml")).unwrap();
     for initialization in [Initialization::AsCompiled, Initialization::Intended] {
-        let model = build_model(ModelKind::Vexat, &file, &ModelOptions { initialization }).unwrap();
+        let model = build_model(ModelId::VEXAT, &file, &ModelOptions { initialization }).unwrap();
         assert_eq!(model.name(), "vexat");
         assert_eq!(model.reference_time_step_s(), 5e-5);
         assert_eq!(model.state_names().len(), 5);

@@ -9,7 +9,7 @@ use benchmark::runner::write_file;
 use human_scene::batch::{ObserverFactory, PlannedRun, run_all_observed};
 use human_scene::metrics::{FallMetrics, Metrics, Peak, SledMetrics};
 use human_scene::{ControlMode, ControlSettings, RunResult, RunSpec};
-use muscle::ModelKind;
+use muscle::ModelId;
 use serde_json::{Map, Value, json};
 
 /// The four scenes of `scenes/human/`, in report order.
@@ -23,7 +23,7 @@ pub struct HumanOptions {
     /// The scenes (names in `scenes/human/`).
     pub scenes: Vec<String>,
     /// The models.
-    pub models: Vec<ModelKind>,
+    pub models: Vec<ModelId>,
     /// The control modes.
     pub controls: Vec<ControlMode>,
     /// Control levels and reflex constants.
@@ -70,7 +70,7 @@ pub struct FailedRun {
     /// The scene.
     pub scene: String,
     /// The model.
-    pub model: ModelKind,
+    pub model: ModelId,
     /// The control mode.
     pub control: ControlMode,
     /// The error.
@@ -331,7 +331,7 @@ pub fn summary_json(
 ) -> Value {
     let mut human = Map::new();
     let mut insert =
-        |scene: &str, model: ModelKind, control: ControlMode, map: Map<String, Value>| {
+        |scene: &str, model: ModelId, control: ControlMode, map: Map<String, Value>| {
             let scene = human
                 .entry(scene.to_string())
                 .or_insert_with(|| Value::Object(Map::new()));
@@ -397,9 +397,9 @@ fn control_color(control: ControlMode) -> Color {
 }
 
 /// The scenes and the models of `results`, each once, in the order they first appear.
-fn scenes_and_models(results: &[RunResult]) -> (Vec<&str>, Vec<ModelKind>) {
+fn scenes_and_models(results: &[RunResult]) -> (Vec<&str>, Vec<ModelId>) {
     let mut scenes: Vec<&str> = Vec::new();
-    let mut models: Vec<ModelKind> = Vec::new();
+    let mut models: Vec<ModelId> = Vec::new();
     for r in results {
         if !scenes.contains(&r.scene.as_str()) {
             scenes.push(&r.scene);
@@ -486,7 +486,7 @@ fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
                         model.name(),
                         points,
                         SeriesStyle::LineWithMarkers,
-                        model_color(model.name()).unwrap_or(Color { r: 0, g: 0, b: 0 }),
+                        model_color(model),
                     ));
                 }
                 panel.x_range = Some((-0.5, 3.5));
@@ -504,7 +504,7 @@ fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
 fn find<'a>(
     results: &'a [RunResult],
     scene: &str,
-    model: ModelKind,
+    model: ModelId,
     control: ControlMode,
 ) -> Option<&'a RunResult> {
     results
@@ -539,7 +539,7 @@ struct Finding {
 }
 
 /// The volunteer findings of the sheet's §8 on one model's sled runs.
-fn sled_findings(results: &[RunResult], model: ModelKind) -> Vec<Finding> {
+fn sled_findings(results: &[RunResult], model: ModelId) -> Vec<Finding> {
     let get = |scene: &str, control: ControlMode| sled_of(find(results, scene, model, control));
     let mut findings = Vec::new();
     type Pick = fn(&SledMetrics) -> f64;

@@ -10,7 +10,7 @@
 //! ```no_run
 //! use musclebench::simulate::{SimulateOptions, simulate};
 //! let summary = simulate(&SimulateOptions {
-//!     model: muscle::ModelKind::Mat156,
+//!     model: muscle::ModelId::MAT156,
 //!     params: "models/catsoleus/hl2002.toml".into(),
 //!     input: "examples/inputs/hl2002_stretch_9mm_9mmps_mat156.csv".into(),
 //!     out: "results/mat156.csv".into(),

@@ -3,8 +3,9 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand, ValueEnum};
-use muscle::{Initialization, ModelKind, ModelOptions};
+use muscle::{Initialization, ModelId, ModelOptions, Registry};
 use musclebench::scene::run_scene;
 use musclebench::simulate::{SimulateOptions, simulate};
 
@@ -30,11 +31,11 @@ enum Command {
         /// The models, comma separated.
         #[arg(
             long,
-            value_enum,
             value_delimiter = ',',
-            default_value = "mat156,ehtm,vexat"
+            value_parser = ModelParser(Registry::builtin()),
+            default_values_t = Registry::builtin().models().to_vec()
         )]
-        models: Vec<Model>,
+        models: Vec<ModelId>,
         /// The control modes, comma separated (off, relaxed, braced, reflex).
         #[arg(
             long,
@@ -80,11 +81,11 @@ enum Command {
         /// The models, comma separated.
         #[arg(
             long,
-            value_enum,
             value_delimiter = ',',
-            default_value = "mat156,ehtm,vexat"
+            value_parser = ModelParser(Registry::builtin()),
+            default_values_t = Registry::builtin().models().to_vec()
         )]
-        models: Vec<Model>,
+        models: Vec<ModelId>,
         /// Experimental data directory [default: $MUSCLEBENCH_DATA, else ../shared/data
         /// beside the workspace].
         #[arg(long)]
@@ -109,8 +110,8 @@ enum Command {
     /// Drive one muscle with a prescribed path length and activation or excitation history.
     Simulate {
         /// The model.
-        #[arg(long, value_enum)]
-        model: Model,
+        #[arg(long, value_parser = ModelParser(Registry::builtin()))]
+        model: ModelId,
         /// Parameter file holding the model's table (e.g. models/catsoleus/hl2002.toml).
         #[arg(long)]
         params: PathBuf,
@@ -150,11 +151,37 @@ enum Command {
     },
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum Model {
-    Mat156,
-    Ehtm,
-    Vexat,
+/// Parses a model's name into the model of a registry; `--help` lists the registry's models.
+#[derive(Clone)]
+struct ModelParser(Registry);
+
+impl ModelParser {
+    fn values(&self) -> impl Iterator<Item = PossibleValue> + '_ {
+        self.0
+            .models()
+            .iter()
+            .map(|m| PossibleValue::new(m.name()).help(m.display_name()))
+    }
+}
+
+impl TypedValueParser for ModelParser {
+    type Value = ModelId;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<ModelId, clap::Error> {
+        let name = PossibleValuesParser::new(self.values()).parse_ref(cmd, arg, value)?;
+        self.0
+            .get(&name)
+            .ok_or_else(|| clap::Error::new(clap::error::ErrorKind::InvalidValue).with_cmd(cmd))
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(self.values()))
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -213,7 +240,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let report = musclebench::human::run_human(&musclebench::human::HumanOptions {
                 out: out.clone(),
                 scenes,
-                models: models.into_iter().map(model_kind).collect(),
+                models,
                 controls: modes,
                 settings,
                 threads,
@@ -251,7 +278,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let report = musclebench::run::run(&musclebench::run::BenchmarkOptions {
                 experiment,
                 out: out.clone(),
-                models: models.into_iter().map(model_kind).collect(),
+                models,
                 data,
                 record,
                 threads,
@@ -287,7 +314,6 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             resample,
             init,
         } => {
-            let model = model_kind(model);
             let initialization = initialization(init);
             let summary = simulate(&SimulateOptions {
                 model,
@@ -338,14 +364,6 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             );
             Ok(())
         }
-    }
-}
-
-fn model_kind(model: Model) -> ModelKind {
-    match model {
-        Model::Mat156 => ModelKind::Mat156,
-        Model::Ehtm => ModelKind::Ehtm,
-        Model::Vexat => ModelKind::Vexat,
     }
 }
 

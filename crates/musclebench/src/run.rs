@@ -13,7 +13,7 @@ use benchmark::experiments::force_velocity::ForceVelocity;
 use benchmark::experiments::impedance::Impedance;
 use benchmark::runner::{RunOptions, RunSummary, run_benchmark_observed};
 use benchmark::trial::{ObserverFactory, ProjectPaths, workspace_root};
-use muscle::ModelKind;
+use muscle::ModelId;
 
 /// What `musclebench run` was asked to do.
 #[derive(Debug, Clone)]
@@ -23,7 +23,7 @@ pub struct BenchmarkOptions {
     /// Output directory.
     pub out: PathBuf,
     /// The models, in report order.
-    pub models: Vec<ModelKind>,
+    pub models: Vec<ModelId>,
     /// `--data`: the experimental data directory.
     pub data: Option<PathBuf>,
     /// `--record`: one Rerun recording per trial under `out/recordings/`.

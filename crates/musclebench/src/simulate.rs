@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use muscle::params::ParameterFile;
 use muscle::stepping::ReferenceStepping;
-use muscle::{ModelKind, ModelOptions, build_model};
+use muscle::{ModelId, ModelOptions, Registry};
 
 use crate::input::{InputError, read_input};
 
@@ -14,7 +14,7 @@ use crate::input::{InputError, read_input};
 #[derive(Debug, Clone)]
 pub struct SimulateOptions {
     /// The model.
-    pub model: ModelKind,
+    pub model: ModelId,
     /// Parameter file with the model's table.
     pub params: PathBuf,
     /// Input history (`time_s`, `path_length_m`, `activation` or `excitation`).
@@ -61,7 +61,7 @@ pub enum SimulateError {
     #[error("{model} on {input}: {source}")]
     Step {
         /// The model.
-        model: ModelKind,
+        model: ModelId,
         /// The input file.
         input: PathBuf,
         /// The model's error.
@@ -82,8 +82,9 @@ pub enum SimulateError {
 /// output appears only when the whole run succeeded: rows go to a temporary file beside it,
 /// renamed at the end.
 pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateError> {
-    let file = ParameterFile::load(&options.params)?;
-    let mut model = build_model(options.model, &file, &options.model_options)?;
+    let tables = Registry::builtin().including(options.model);
+    let file = ParameterFile::load_in(&options.params, &tables)?;
+    let mut model = options.model.build(&file, &options.model_options)?;
     let mut trajectory = read_input(&options.input)?;
     if let Some(points) = options.resample {
         if points < 2 {

@@ -135,7 +135,7 @@ fn scene_errors() {
     );
     let err = scene_error(|t| t.replace("model = \"mat156\"", "model = \"hill\""));
     assert!(
-        err.contains("[muscles[0]] `model`") && err.contains("found \"hill\""),
+        err.contains("[muscles[0]] `model` = \"hill\" is not one of mat156, ehtm, vexat"),
         "{err}"
     );
     let err = scene_error(|t| t.replace("time_step_s = 0.001", "time_step_s = -0.001"));

@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use muscle::params::ParameterFile;
-use muscle::{Control, ModelKind, ModelOptions, MuscleInput, MuscleModel, build_model};
+use muscle::{Control, ModelId, ModelOptions, MuscleInput, MuscleModel, build_model};
 use rapier_actuator::{ControlSource, MuscleActuator, MusclePath, MuscleSet, PathPoint};
 use rapier3d::math::glamx::glam::DVec3;
 use rapier3d::prelude::*;
@@ -26,20 +26,21 @@ fn parameters() -> ParameterFile {
     .expect("the HL2002 parameter file loads")
 }
 
-fn model(kind: ModelKind) -> Box<dyn MuscleModel> {
+fn model(kind: ModelId) -> Box<dyn MuscleModel> {
     build_model(kind, &parameters(), &ModelOptions::default()).expect("the model builds")
 }
 
-fn initial_length(kind: ModelKind) -> f64 {
-    match kind {
-        ModelKind::Mat156 => 0.0452658,
-        _ => 0.0817025,
+fn initial_length(kind: ModelId) -> f64 {
+    if kind == ModelId::MAT156 {
+        0.0452658
+    } else {
+        0.0817025
     }
 }
 
 fn bare_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("bare_step");
-    for kind in ModelKind::ALL {
+    for kind in ModelId::BUILTIN {
         let mut m = model(kind);
         let dt = m.reference_time_step_s();
         let length = initial_length(kind);
@@ -65,7 +66,7 @@ fn bare_step(c: &mut Criterion) {
 /// The rig of the benchmark: a fixed ground and a carriage moved back and forth by a
 /// velocity-based kinematic driver (5 Hz, ±0.2 mm), so that the path moves and its
 /// kinematics are real.
-fn rig(kind: ModelKind) -> (PhysicsWorld, MuscleSet, RigidBodyHandle) {
+fn rig(kind: ModelId) -> (PhysicsWorld, MuscleSet, RigidBodyHandle) {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
     world.integration_parameters.dt = 1e-3;
@@ -112,7 +113,7 @@ fn drive(world: &mut PhysicsWorld, carriage: RigidBodyHandle, step: usize) {
 
 fn substep_in_set(c: &mut Criterion) {
     let mut group = c.benchmark_group("substep_in_set");
-    for kind in ModelKind::ALL {
+    for kind in ModelId::BUILTIN {
         let substeps = (1e-3 / model(kind).reference_time_step_s()).round() as u32;
         group.bench_function(kind.name(), |b| {
             b.iter_custom(|iterations| {
@@ -190,7 +191,7 @@ fn skeleton_with_muscles() -> (PhysicsWorld, MuscleSet) {
         muscles.insert(MuscleActuator::new(
             format!("m{m}"),
             path,
-            model(ModelKind::Vexat),
+            model(ModelId::VEXAT),
             ControlSource::Constant(Control::Activation(0.02)),
         ));
     }

@@ -16,7 +16,7 @@
 //!
 //! [[muscles]]
 //! name = "soleus"
-//! model = "vexat"                  # mat156 | ehtm | vexat
+//! model = "vexat"                  # a model of the registry: mat156 | ehtm | vexat | ...
 //! parameters = "../../models/catsoleus/hl2002.toml"
 //! path = [ { link = "ground", point_m = [-0.0817025, 0.0, 0.0] },
 //!          { link = "carriage", point_m = [0.0, 0.0, 0.0] } ]
@@ -58,7 +58,7 @@ use std::path::{Path, PathBuf};
 use muscle::curves::LinearCurve;
 use muscle::params::{Bounds, TableReader};
 use muscle::stepping::ControlKind;
-use muscle::{ModelKind, ModelOptions, ParamError, build_model};
+use muscle::{ModelId, ModelOptions, ParamError, Registry};
 use rapier3d::dynamics::{MultibodyIndex, RigidBodyHandle, RigidBodyType};
 use rapier3d::math::glamx::glam::DVec3;
 use rapier3d::math::{Real, Vector};
@@ -115,15 +115,16 @@ pub enum SceneError {
         /// The name.
         muscle: String,
     },
-    /// A muscle's model cannot be built (unknown model, parameter file invalid).
-    #[error("{scene}: muscle `{muscle}`: {message}")]
+    /// A muscle's model cannot be built (parameter file missing or invalid).
+    #[error("{scene}: muscle `{muscle}`: {source}")]
     Model {
         /// The scene file.
         scene: PathBuf,
         /// The muscle.
         muscle: String,
-        /// The model's or parameter file's message.
-        message: String,
+        /// The parameter file's error.
+        #[source]
+        source: ParamError,
     },
     /// A CSV waveform file that cannot be used.
     #[error("{file}: {message}")]
@@ -150,7 +151,7 @@ pub struct MuscleSpec {
     /// Its name.
     pub name: String,
     /// The model.
-    pub model: ModelKind,
+    pub model: ModelId,
     /// The parameter file (resolved against the scene's directory).
     pub parameters: PathBuf,
     /// Path points: link name and point in the link frame, m.
@@ -248,8 +249,13 @@ pub struct SceneFile {
 
 impl SceneFile {
     /// Reads and validates the scene file at `path` (not yet the URDF or parameter files; see
-    /// [`Scene::build`]).
+    /// [`Scene::build`]); its muscles' models are those of [`Registry::builtin`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
+        Self::load_in(path, &Registry::builtin())
+    }
+
+    /// [`SceneFile::load`] with the models of `registry`.
+    pub fn load_in(path: impl AsRef<Path>, registry: &Registry) -> Result<Self, SceneError> {
         let path = path.as_ref().to_path_buf();
         let root = muscle::params::parse_toml(&muscle::params::read_text(&path)?, &path)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
@@ -261,11 +267,7 @@ impl SceneFile {
             "multibody" => JointModel::Multibody,
             other => {
                 return Err(top
-                    .out_of_range(
-                        "joint_model",
-                        f64::NAN,
-                        format!("\"impulse\" or \"multibody\" (found \"{other}\")"),
-                    )
+                    .not_one_of("joint_model", other, &["impulse", "multibody"])
                     .into());
             }
         };
@@ -277,7 +279,7 @@ impl SceneFile {
             top.number("solver_iterations", Bounds::Within(1.0, 100.0))? as usize;
         let mut muscles = Vec::new();
         for mut m in top.tables("muscles")? {
-            muscles.push(read_muscle(&mut m, &dir)?);
+            muscles.push(read_muscle(&mut m, &dir, registry)?);
             m.finish()?;
         }
         let mut drivers = Vec::new();
@@ -292,11 +294,7 @@ impl SceneFile {
                         "rotation" => true,
                         other => {
                             return Err(d
-                                .out_of_range(
-                                    "motion",
-                                    f64::NAN,
-                                    format!("\"translation\" or \"rotation\" (found \"{other}\")"),
-                                )
+                                .not_one_of("motion", other, &["translation", "rotation"])
                                 .into());
                         }
                     };
@@ -360,16 +358,16 @@ impl SceneFile {
     }
 }
 
-fn read_muscle(m: &mut TableReader<'_>, dir: &Path) -> Result<MuscleSpec, SceneError> {
+fn read_muscle(
+    m: &mut TableReader<'_>,
+    dir: &Path,
+    registry: &Registry,
+) -> Result<MuscleSpec, SceneError> {
     let name = m.string("name")?.to_string();
     let model_name = m.string("model")?;
-    let model = ModelKind::from_name(model_name).ok_or_else(|| {
-        m.out_of_range(
-            "model",
-            f64::NAN,
-            format!("mat156, ehtm or vexat (found \"{model_name}\")"),
-        )
-    })?;
+    let model = registry
+        .get(model_name)
+        .ok_or_else(|| m.not_one_of("model", model_name, &registry.names()))?;
     let parameters = dir.join(m.string("parameters")?);
     let mut path = Vec::new();
     for mut point in m.tables("path")? {
@@ -384,11 +382,7 @@ fn read_muscle(m: &mut TableReader<'_>, dir: &Path) -> Result<MuscleSpec, SceneE
         "excitation" => ControlKind::Excitation,
         other => {
             return Err(c
-                .out_of_range(
-                    "kind",
-                    f64::NAN,
-                    format!("\"activation\" or \"excitation\" (found \"{other}\")"),
-                )
+                .not_one_of("kind", other, &["activation", "excitation"])
                 .into());
         }
     };
@@ -471,10 +465,10 @@ fn read_waveform(t: &mut TableReader<'_>, dir: &Path) -> Result<Waveform, SceneE
         }
         other => {
             return Err(t
-                .out_of_range(
+                .not_one_of(
                     "waveform",
-                    f64::NAN,
-                    format!("hold, ramp, sine, piecewise_linear or csv (found \"{other}\")"),
+                    other,
+                    &["hold", "ramp", "sine", "piecewise_linear", "csv"],
                 )
                 .into());
         }
@@ -899,15 +893,16 @@ impl Scene {
                     local_m: DVec3::from_array(*local),
                 });
             }
-            let model_error = |message: String| SceneError::Model {
+            let model_error = |source: ParamError| SceneError::Model {
                 scene: scene.clone(),
                 muscle: m.name.clone(),
-                message,
+                source,
             };
-            let parameters = muscle::params::ParameterFile::load(&m.parameters)
-                .map_err(|e| model_error(e.to_string()))?;
-            let model = build_model(m.model, &parameters, options)
-                .map_err(|e| model_error(e.to_string()))?;
+            // The file may hold the built-in models' tables and the one of its muscle's model.
+            let tables = Registry::builtin().including(m.model);
+            let parameters = muscle::params::ParameterFile::load_in(&m.parameters, &tables)
+                .map_err(model_error)?;
+            let model = m.model.build(&parameters, options).map_err(model_error)?;
             let path = MusclePath::new(&m.name, points, &world.bodies).map_err(|source| {
                 SceneError::Actuator {
                     scene: scene.clone(),

@@ -4,7 +4,7 @@
 
 use muscle::params::ParameterFile;
 use muscle::stepping::{ControlKind, ReferenceStepping, Trajectory};
-use muscle::{ModelKind, ModelOptions, build_model};
+use muscle::{ModelId, ModelOptions, build_model};
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{
     BodyMotion, ControlSource, KinematicHint, MuscleActuator, MusclePath, MuscleSet, PathPoint,
@@ -30,7 +30,7 @@ fn stretch_trial(initial_length_m: f64, kind: ControlKind) -> Trajectory {
     Trajectory::new(time, length, control, kind).unwrap()
 }
 
-fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
+fn rig_against_reference(kind: ModelId, control_kind: ControlKind) {
     let file = ParameterFile::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../models/catsoleus/hl2002.toml"
@@ -137,7 +137,7 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind) {
     );
 }
 
-fn initial_path_length(file: &ParameterFile, kind: ModelKind) -> f64 {
+fn initial_path_length(file: &ParameterFile, kind: ModelId) -> f64 {
     let mut table = file.model_table(kind.name()).unwrap();
     table
         .number("initial_path_length_m", muscle::params::Bounds::Positive)
@@ -146,15 +146,15 @@ fn initial_path_length(file: &ParameterFile, kind: ModelKind) -> f64 {
 
 #[test]
 fn mat156_rig_matches_simulate() {
-    rig_against_reference(ModelKind::Mat156, ControlKind::Excitation);
+    rig_against_reference(ModelId::MAT156, ControlKind::Excitation);
 }
 
 #[test]
 fn ehtm_rig_matches_simulate() {
-    rig_against_reference(ModelKind::Ehtm, ControlKind::Excitation);
+    rig_against_reference(ModelId::EHTM, ControlKind::Excitation);
 }
 
 #[test]
 fn vexat_rig_matches_simulate() {
-    rig_against_reference(ModelKind::Vexat, ControlKind::Activation);
+    rig_against_reference(ModelId::VEXAT, ControlKind::Activation);
 }

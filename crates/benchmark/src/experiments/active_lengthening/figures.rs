@@ -28,10 +28,6 @@ fn lighter(color: Color, fraction: f64) -> Color {
 /// Shades of the 9, 6 and 3 mm stretches.
 const STRETCH_SHADES: [f64; 3] = [0.0, 0.35, 0.6];
 
-fn color_of(model: &str) -> Color {
-    model_color(model).unwrap_or(EXPERIMENT_COLOR)
-}
-
 /// `(x[i], y[i])` for every sample.
 fn points(x: &[f64], y: &[f64], scale: f64) -> Vec<(f64, f64)> {
     x.iter().zip(y).map(|(x, y)| (*x, y * scale)).collect()
@@ -45,7 +41,7 @@ fn time_panel(
     panel: Option<&Figure7Panel>,
 ) -> Panel {
     let speed = Speed::ALL[s];
-    let color = color_of(metrics.model);
+    let color = model_color(metrics.model);
     let mut p = Panel::new(
         format!("{} {} mm/s: force", metrics.model, speed.nominal_mm_per_s()),
         "time (s)",
@@ -112,7 +108,7 @@ fn force_length_panel(
     experimental: Option<&[Vec<(f64, f64)>; 3]>,
 ) -> Panel {
     let speed = Speed::ALL[s];
-    let color = color_of(metrics.model);
+    let color = model_color(metrics.model);
     let mut p = Panel::new(
         format!(
             "{} {} mm/s: force-length",
@@ -187,7 +183,7 @@ fn threshold_lines(thresholds: InjuryThresholds) -> Vec<(f64, String)> {
 fn injury_figure(runs: &[ModelRuns], models: &[ModelMetrics]) -> Figure {
     let mut panels = Vec::new();
     for (run, metrics) in runs.iter().zip(models) {
-        let color = color_of(metrics.model);
+        let color = model_color(metrics.model);
         let f_o = super::trials::hl2002_maximum_force_n();
         for (s, speed) in Speed::ALL.iter().enumerate() {
             let mut p = Panel::new(
@@ -248,10 +244,10 @@ fn injury_time_figure(runs: &[ModelRuns], models: &[ModelMetrics]) -> Figure {
         for (run, metrics) in runs.iter().zip(models) {
             if let Some(r) = run.trial(&trial.id()) {
                 p.series.push(Series::new(
-                    metrics.model,
+                    metrics.model.name(),
                     points(&r.record.time_s, &r.record.force_n, 1.0 / f_o),
                     SeriesStyle::Line,
-                    color_of(metrics.model),
+                    model_color(metrics.model),
                 ));
             }
         }

@@ -87,7 +87,7 @@ pub struct InjuryMetrics {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelMetrics {
     /// Model name.
-    pub model: &'static str,
+    pub model: muscle::ModelId,
     /// Active ramps by speed (as [`Speed::ALL`]) and stretch (as [`STRETCHES_MM`]); `None`
     /// where the trial was not run.
     pub ramps: [[Option<RampMetrics>; 3]; 3],
@@ -243,7 +243,7 @@ impl ModelEvaluation<'_> {
     fn context(&self, trial: &LengtheningTrial) -> String {
         format!(
             "active lengthening, {} {}",
-            self.runs.profile.kind.name(),
+            self.runs.profile.model,
             trial.id()
         )
     }
@@ -371,7 +371,7 @@ impl ModelEvaluation<'_> {
 
     fn evaluate(&self) -> Result<ModelMetrics, BenchmarkError> {
         let mut metrics = ModelMetrics {
-            model: self.runs.profile.kind.name(),
+            model: self.runs.profile.model,
             ramps: Default::default(),
             passive: [None; 3],
             isometric: [None; 3],

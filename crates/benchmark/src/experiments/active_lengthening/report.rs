@@ -821,7 +821,7 @@ fn ramps_of<'a>(
     input
         .models
         .iter()
-        .filter(move |m| names.contains(&m.model))
+        .filter(move |m| names.contains(&m.model.name()))
         .flat_map(|m| {
             (0..3).flat_map(move |s_i| {
                 (0..3).filter_map(move |k| m.ramps[s_i][k].as_ref().map(|r| (s_i, k, r)))

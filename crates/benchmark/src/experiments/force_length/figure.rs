@@ -2,8 +2,6 @@
 //! points (A), the maximal and sub-maximal active curves with the testing data (B), and the
 //! force of the `n = 1.0` trials over time with the two sample markers (C).
 
-use muscle::ModelKind;
-
 use crate::figure::{Color, EXPERIMENT_COLOR, Figure, Panel, Series, SeriesStyle, model_color};
 
 use super::testing_data::{ForceLengthData, Source};
@@ -18,15 +16,6 @@ const LENGTH_RANGE: (f64, f64) = (0.2, 2.0);
 /// Force axis of every panel, as the paper's (0 – 1.5 `f_o`).
 const FORCE_RANGE: (f64, f64) = (0.0, 1.5);
 
-/// The model's name as the paper writes it.
-pub(super) fn display_name(model: ModelKind) -> &'static str {
-    match model {
-        ModelKind::Mat156 => "MAT_156",
-        ModelKind::Ehtm => "EHTM",
-        ModelKind::Vexat => "VEXAT",
-    }
-}
-
 /// The figure (not yet written).
 pub(super) fn fig3(
     models: &[ModelForceLength],
@@ -37,7 +26,7 @@ pub(super) fn fig3(
         .iter()
         .zip(comparisons)
         .flat_map(|(model, comparison)| {
-            let color = model_color(model.model.name()).unwrap_or(EXPERIMENT_COLOR);
+            let color = model_color(model.model);
             [
                 passive_panel(model, comparison.as_ref(), data, color),
                 active_panel(model, comparison.as_ref(), data, color),
@@ -65,7 +54,7 @@ fn passive_panel(
     color: Color,
 ) -> Panel {
     let mut panel = Panel::new(
-        format!("{} A: passive force-length", display_name(model.model)),
+        format!("{} A: passive force-length", model.model.display_name()),
         "CE length (l_o)",
         "force (f_o)",
     );
@@ -96,7 +85,7 @@ fn active_panel(
     color: Color,
 ) -> Panel {
     let mut panel = Panel::new(
-        format!("{} B: active force-length", display_name(model.model)),
+        format!("{} B: active force-length", model.model.display_name()),
         "CE length (l_o)",
         "active force (f_o)",
     );
@@ -151,7 +140,7 @@ fn active_panel(
 
 fn time_panel(model: &ModelForceLength, color: Color) -> Panel {
     let mut panel = Panel::new(
-        format!("{} C: n = 1.0 trials", display_name(model.model)),
+        format!("{} C: n = 1.0 trials", model.model.display_name()),
         "time (s)",
         "force (f_o)",
     );

@@ -14,7 +14,7 @@ mod figure;
 mod report;
 pub mod testing_data;
 
-use muscle::ModelKind;
+use muscle::ModelId;
 
 use crate::analysis::interpolate::linspace;
 use crate::error::BenchmarkError;
@@ -177,7 +177,7 @@ pub struct OptimumTrace {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelForceLength {
     /// The model.
-    pub model: ModelKind,
+    pub model: ModelId,
     /// Passive curve of the passive ramp.
     pub passive: SampledCurve,
     /// The passive ramp as `(l_P − l_R*, f/f_o)`: the path length change from the HL1997
@@ -233,7 +233,7 @@ fn active_pairs(points: &[ActivePoint]) -> Vec<(f64, f64)> {
 /// # Errors
 /// [`BenchmarkError::Analysis`] when a planned trial is missing or its point cannot be read.
 pub fn analyse_model(runs: &ModelRuns, scope: Scope) -> Result<ModelForceLength, BenchmarkError> {
-    let model = runs.profile.kind;
+    let model = runs.profile.model;
     let f_o = VARIANT.maximum_isometric_force_n();
     let plan = trial_plan(scope);
     let record_of = |planned: &PlannedTrial| -> Result<&TrialRecord, BenchmarkError> {
@@ -312,7 +312,7 @@ fn optimum_trace(kind: TrialKind, record: &TrialRecord, f_o: f64) -> OptimumTrac
     }
 }
 
-fn analysis_error(model: ModelKind, trial: &str, message: String) -> BenchmarkError {
+fn analysis_error(model: ModelId, trial: &str, message: String) -> BenchmarkError {
     BenchmarkError::Analysis {
         context: format!("force_length {model} {trial}"),
         message,

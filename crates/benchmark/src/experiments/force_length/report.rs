@@ -3,12 +3,11 @@
 
 use std::fmt::Write as _;
 
-use muscle::ModelKind;
+use muscle::ModelId;
 
 use crate::experiment::Scope;
 
 use super::analysis::peak;
-use super::figure::display_name;
 use super::testing_data::{ForceLengthData, Source};
 use super::{AGREEMENT_THRESHOLD_FO, BIN_WIDTH_NORM, DataComparison, ModelForceLength};
 
@@ -90,7 +89,7 @@ pub(super) fn section(
 }
 
 fn header(out: &mut String, first: &str, models: &[ModelForceLength]) {
-    let names: Vec<&str> = models.iter().map(|m| display_name(m.model)).collect();
+    let names: Vec<&str> = models.iter().map(|m| m.model.display_name()).collect();
     let _ = writeln!(out, "| {first} | {} |", names.join(" | "));
     let _ = writeln!(out, "|---|{}", "---|".repeat(models.len()));
 }
@@ -218,7 +217,7 @@ fn paper_comparison(
     out.push_str("### Paper (`paper_results.md` §2) and ours\n\n");
     out.push_str("| quantity | model | paper | ours | difference |\n|---|---|---|---|---|\n");
     for (model, comparison) in models.iter().zip(comparisons) {
-        let name = display_name(model.model);
+        let name = model.model.display_name();
         let c = comparison.as_ref();
         let _ = writeln!(
             out,
@@ -243,7 +242,7 @@ fn paper_comparison(
             "| shift of the sub-maximal peak to longer lengths (l~) | {name} | none | {} (sub-maximal − maximal peak) | — |",
             number(own_peak_shift(model), 3)
         );
-        if model.model == ModelKind::Ehtm {
+        if model.model == ModelId::EHTM {
             let range = c.and_then(|c| c.agreement_range_norm);
             let (caption, text) = (PAPER_EHTM_RANGE_CAPTION, PAPER_EHTM_RANGE_TEXT);
             let _ = writeln!(
@@ -277,7 +276,7 @@ fn claims(
     out.push_str(
         "### The paper's qualitative claims\n\n| claim | ours | verdict |\n|---|---|---|\n",
     );
-    let names: Vec<&str> = models.iter().map(|m| display_name(m.model)).collect();
+    let names: Vec<&str> = models.iter().map(|m| m.model.display_name()).collect();
     let listed = |values: &[Option<f64>], digits: usize| {
         names
             .iter()
@@ -302,7 +301,7 @@ fn claims(
         "| all three models have a similar accuracy against the active testing data (criterion: RMSEs within {SIMILAR_RMSE_SPREAD_FO} f_o) | active RMSE {} f_o | {verdict} |",
         listed(&rmse, 4)
     );
-    let ehtm = models.iter().position(|m| m.model == ModelKind::Ehtm);
+    let ehtm = models.iter().position(|m| m.model == ModelId::EHTM);
     let ehtm_highest = ehtm
         .zip(all_rmse.as_ref())
         .map(|(e, r)| r.iter().enumerate().all(|(i, v)| i == e || *v < r[e]));
@@ -343,7 +342,7 @@ fn ehtm_range_claim(
     });
     // The EHTM deviates where the others do not: on each side, its range ends before each
     // other model's.
-    let ehtm = models.iter().position(|m| m.model == ModelKind::Ehtm);
+    let ehtm = models.iter().position(|m| m.model == ModelId::EHTM);
     let sides = ehtm.and_then(|e| {
         let own = ranges[e]?;
         let others: Vec<(f64, f64)> = ranges
@@ -427,7 +426,7 @@ fn compliance_claims(out: &mut String, models: &[ModelForceLength], names: &[&st
         .iter()
         .map(|m| m.passive_ce_at_fo().map(|c| c.slope))
         .collect();
-    let mat156 = models.iter().position(|m| m.model == ModelKind::Mat156);
+    let mat156 = models.iter().position(|m| m.model == ModelId::MAT156);
     let verdict = mat156.and_then(|i| {
         let own = stiffness[i]?;
         let others: Option<Vec<f64>> = stiffness
@@ -531,8 +530,8 @@ fn points_table(out: &mut String, models: &[ModelForceLength]) {
         .map(|m| {
             format!(
                 "{} l~ | {} f_A",
-                display_name(m.model),
-                display_name(m.model)
+                m.model.display_name(),
+                m.model.display_name()
             )
         })
         .collect();

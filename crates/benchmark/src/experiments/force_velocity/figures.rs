@@ -54,7 +54,7 @@ fn force_velocity_panel(
     data: Option<&ForceVelocityData>,
     joyce_rack: Option<&JoyceRackFits>,
 ) -> Panel {
-    let color = model_color(model.model).unwrap_or(EXPERIMENT_COLOR);
+    let color = model_color(model.model);
     let mut panel = Panel::new(
         format!("{letter}. {} force-velocity", model.model),
         "v / v_max",
@@ -164,10 +164,10 @@ fn time_series_panel(letter: char, trial: RampTrial, models: &[ModelResults]) ->
             ));
         }
         panel.series.push(Series::new(
-            model.model,
+            model.model.name(),
             result.model_force.clone(),
             SeriesStyle::Line,
-            model_color(model.model).unwrap_or(EXPERIMENT_COLOR),
+            model_color(model.model),
         ));
     }
     panel

@@ -86,7 +86,7 @@ fn lookup<T: Copy>(table: &[(&str, T)], model: &str) -> Option<T> {
 
 /// The skipped comparisons of a run without data.
 pub fn skipped_without_data(models: &[ModelResults]) -> Vec<String> {
-    let names: Vec<&str> = models.iter().map(|m| m.model).collect();
+    let names: Vec<&str> = models.iter().map(|m| m.model.name()).collect();
     let reason = "no experimental data directory";
     vec![
         format!(
@@ -143,9 +143,9 @@ fn vmax_table(text: &mut String, inputs: &ReportInputs<'_>) {
     );
     for model in inputs.models {
         let ours = model.submax_vmax_fraction();
-        let paper = lookup(&PAPER_SUBMAX_VMAX, model.model).flatten();
-        let reproduction = lookup(&REPRODUCTION_SUBMAX_VMAX, model.model);
-        let paper_text = match (model.model, paper) {
+        let paper = lookup(&PAPER_SUBMAX_VMAX, model.model.name()).flatten();
+        let reproduction = lookup(&REPRODUCTION_SUBMAX_VMAX, model.model.name());
+        let paper_text = match (model.model.name(), paper) {
             ("mat156", _) => "≈ −1.0 (\"unaffected\", no number)".to_string(),
             (_, p) => num(p),
         };
@@ -357,7 +357,7 @@ fn per_model(
     inputs
         .models
         .iter()
-        .map(|m| Some((m.model, f(m)?)))
+        .map(|m| Some((m.model.name(), f(m)?)))
         .collect()
 }
 

@@ -71,7 +71,7 @@ pub struct PoolComparison {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelResults {
     /// The model's name.
-    pub model: &'static str,
+    pub model: muscle::ModelId,
     /// Force-velocity points of every ramp trial that ran, in trial order.
     pub points: Vec<TrialPoint>,
     /// `f_iso` of §2.6 at maximal activation, `f_o`.
@@ -195,7 +195,7 @@ fn trial_record<'a>(runs: &'a ModelRuns, id: &str) -> Result<&'a TrialRecord, Be
     runs.trial(id)
         .map(|t| &t.record)
         .ok_or_else(|| BenchmarkError::Analysis {
-            context: format!("force-velocity, {}", runs.profile.kind),
+            context: format!("force-velocity, {}", runs.profile.model),
             message: format!("trial {id} did not run"),
         })
 }
@@ -299,7 +299,7 @@ pub fn analyse_model(
     let isometric_force_max_fo = isometric_active_force_fo(isometric_max, f_o)?;
     let isometric_force_submax_fo = isometric_active_force_fo(isometric_submax, f_o)?;
     Ok(ModelResults {
-        model: runs.profile.kind.name(),
+        model: runs.profile.model,
         isometric_force_max_fo,
         isometric_force_submax_fo,
         hill_max: hill_fit(&curve(Level::Maximal, true), isometric_force_max_fo),
@@ -360,7 +360,7 @@ fn compare_time_series(
 fn with_trial(error: BenchmarkError, runs: &ModelRuns, trial: RampTrial) -> BenchmarkError {
     match error {
         BenchmarkError::Analysis { context, message } => BenchmarkError::Analysis {
-            context: format!("{context} ({}, {})", runs.profile.kind, trial.id()),
+            context: format!("{context} ({}, {})", runs.profile.model, trial.id()),
             message,
         },
         other => other,

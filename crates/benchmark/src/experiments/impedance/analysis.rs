@@ -92,7 +92,7 @@ pub struct SeriesMetrics {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelAnalysis {
     /// The model's name (`mat156`, ...).
-    pub model: &'static str,
+    pub model: muscle::ModelId,
     /// The 90 Hz trial, if it ran.
     pub wide: Option<TrialAnalysis>,
     /// The 15 Hz trial, if it ran.
@@ -175,7 +175,7 @@ pub fn analyse_model(
     kirsch: Option<&KirschData>,
 ) -> Result<ModelAnalysis, BenchmarkError> {
     let mut analysis = ModelAnalysis {
-        model: runs.profile.kind.name(),
+        model: runs.profile.model,
         wide: None,
         narrow: None,
         wide_metrics: Fig3Metrics::default(),

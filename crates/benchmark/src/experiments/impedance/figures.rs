@@ -24,10 +24,6 @@ const TIME_WINDOW_S: (f64, f64) = (2.0, 2.5);
 /// The second Kirsch muscle (medial gastrocnemius) of Fig 12, a lighter grey.
 const SECOND_MUSCLE_COLOR: Color = Color::rgb(150, 150, 150);
 
-fn color_of(model: &str) -> Color {
-    model_color(model).unwrap_or(EXPERIMENT_COLOR)
-}
-
 fn kirsch_series(label: &str, curve: &Curve) -> Series {
     Series::new(
         label,
@@ -89,12 +85,12 @@ pub fn frequency_response_figure(
 
 /// The four panels of one model's column: time domain, gain, phase, coherence.
 fn model_panels(
-    model: &str,
+    model: muscle::ModelId,
     trial: Option<&TrialAnalysis>,
     metrics: &Fig3Metrics,
     perturbation: Perturbation,
 ) -> [Panel; 4] {
-    let color = color_of(model);
+    let color = model_color(model);
     let mut time = Panel::new(
         format!("{model}: force, {}–{} s", TIME_WINDOW_S.0, TIME_WINDOW_S.1),
         "time (s)",
@@ -257,7 +253,7 @@ pub fn stiffness_damping_figure(
 }
 
 fn series_panels(model: &ModelAnalysis, kirsch: Option<&KirschData>) -> [Panel; 2] {
-    let color = color_of(model.model);
+    let color = model_color(model.model);
     let mut stiffness = Panel::new(
         format!("{}: stiffness", model.model),
         "nominal force (N)",
@@ -308,13 +304,13 @@ fn series_panels(model: &ModelAnalysis, kirsch: Option<&KirschData>) -> [Panel; 
             .collect()
     };
     stiffness.series.push(Series::new(
-        model.model,
+        model.model.name(),
         points(TrialAnalysis::stiffness_n_per_mm),
         SeriesStyle::LineWithMarkers,
         color,
     ));
     damping.series.push(Series::new(
-        model.model,
+        model.model.name(),
         points(TrialAnalysis::damping_n_s_per_mm),
         SeriesStyle::LineWithMarkers,
         color,

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::analysis::impedance::{
     KIRSCH_DAMPING_N_S_PER_MM, KIRSCH_STIFFNESS_N_PER_MM, ReferenceLine,
 };
-use crate::experiment::Scope;
+use crate::experiment::{PAPER_MODELS, Scope};
 
 use super::analysis::{Fig3Metrics, ModelAnalysis};
 use super::data::{KirschData, least_squares_line};
@@ -20,7 +20,6 @@ const BIN_WIDTH_HZ: f64 = 1.0 / 0.003 / 512.0;
 const KIRSCH_VAF_RANGE: (f64, f64) = (0.78, 0.99);
 
 /// The paper's models in the order of its tables.
-const PAPER_MODELS: [&str; 3] = ["mat156", "ehtm", "vexat"];
 
 /// How a number is shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -189,7 +188,7 @@ fn percent(value: Option<f64>) -> String {
 }
 
 fn our_numbers(text: &mut String, models: &[ModelAnalysis]) {
-    let names: Vec<&str> = models.iter().map(|m| m.model).collect();
+    let names: Vec<&str> = models.iter().map(|m| m.model.name()).collect();
     let _ = writeln!(text, "### Our numbers\n");
     let _ = writeln!(text, "| quantity | {} |", names.join(" | "));
     let _ = writeln!(text, "|---|{}", "---|".repeat(names.len()));
@@ -400,7 +399,7 @@ fn claims(text: &mut String, models: &[ModelAnalysis]) {
             m.wide_metrics.gain_rmse_n_per_mm,
             m.narrow_metrics.gain_rmse_n_per_mm,
         );
-        let (claim, holds) = match m.model {
+        let (claim, holds) = match m.model.name() {
             "mat156" => (
                 "MAT156: from 90 to 15 Hz the VAF rises and the gain error falls (Fig D.12)",
                 both(vaf, gain).map(|((v90, v15), (g90, g15))| v15 > v90 && g15 < g90),
@@ -409,11 +408,13 @@ fn claims(text: &mut String, models: &[ModelAnalysis]) {
                 "EHTM: from 90 to 15 Hz the VAF falls a lot (60 → 38 %)",
                 vaf.map(|(v90, v15)| v90 - v15 > 0.1),
             ),
-            _ => (
+            "vexat" => (
                 "VEXAT: from 90 to 15 Hz the VAF falls a little and the gain error falls",
                 both(vaf, gain)
                     .map(|((v90, v15), (g90, g15))| v15 < v90 && v90 - v15 < 0.25 && g15 < g90),
             ),
+            // The paper makes no claim about any other model.
+            _ => continue,
         };
         let ours = format!(
             "VAF {} → {} %, gain RMSE {} → {} N/mm",
