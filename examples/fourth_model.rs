@@ -286,6 +286,8 @@ start_s = 2.38
 end_s = 3.38
 
 [probes]
+bodies = ["carriage"]
+joints = ["slide"]
 muscles = ["soleus"]
 every = 1
 "#,
@@ -368,14 +370,14 @@ mod tests {
         let outcome = run(out.path(), Scope::Smoke).unwrap();
         // At l_o with activation 1 and no velocity: f_L = f_V = 1, no passive force, so f_o.
         assert!((outcome.isometric_force_n - 21.638090).abs() < 1e-9);
-        // The stretch ends at (0.0452658 + 0.009)/l_o = 1.10837 l_o, lengthening at
-        // 0.009/(l_o·v_max) = 0.06719: f_L = 0.78326, f_V = 1.06719, f_PE = 0.21674 during the
-        // ramp's last step; the peak is at its end.
-        let l = (0.0452658 + 0.009) / 0.0489606;
+        // During the ramp (lengthening at u = 0.009/(l_o·v_max)) the force is
+        // f_o·(f_L·(1 + u) + 2·max(0, l/l_o − 1)): rising below l_o, falling beyond it (the
+        // passive slope 2 is below the active one 2·(1 + u)), so the peak is at l_o, where it is
+        // f_o·(1 + u); the path passes l_o within a rigid step (9 µm, 2e-4 l_o).
         let u = 0.009 / (0.0489606 * 2.7357877);
-        let expected = 21.638090 * ((1.0 - (l - 1.0) / 0.5) * (1.0 + u) + 2.0 * (l - 1.0));
+        let expected = 21.638090 * (1.0 + u);
         assert!(
-            (outcome.scene_peak_force_n - expected).abs() < 0.01 * expected,
+            (outcome.scene_peak_force_n - expected).abs() < 1e-3 * expected,
             "{} vs {expected}",
             outcome.scene_peak_force_n
         );
