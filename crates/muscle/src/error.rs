@@ -97,9 +97,9 @@ pub enum ParamError {
         /// The field.
         field: String,
         /// The string found.
-        found: String,
+        found: Box<str>,
         /// The accepted values, comma separated.
-        expected: String,
+        expected: Box<str>,
     },
     /// A curve abscissa smaller than the one before it.
     #[error(

@@ -258,8 +258,8 @@ impl<'a> TableReader<'a> {
             file: self.file.to_path_buf(),
             table: self.label(),
             field: field.to_string(),
-            found: found.to_string(),
-            expected: expected.join(", "),
+            found: found.into(),
+            expected: expected.join(", ").into(),
         }
     }
 

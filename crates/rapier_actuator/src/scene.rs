@@ -122,9 +122,9 @@ pub enum SceneError {
         scene: PathBuf,
         /// The muscle.
         muscle: String,
-        /// The parameter file's error.
+        /// The parameter file's error (boxed: it is large).
         #[source]
-        source: ParamError,
+        source: Box<ParamError>,
     },
     /// A CSV waveform file that cannot be used.
     #[error("{file}: {message}")]
@@ -896,7 +896,7 @@ impl Scene {
             let model_error = |source: ParamError| SceneError::Model {
                 scene: scene.clone(),
                 muscle: m.name.clone(),
-                source,
+                source: Box::new(source),
             };
             // The file may hold the built-in models' tables and the one of its muscle's model.
             let tables = Registry::builtin().including(m.model);

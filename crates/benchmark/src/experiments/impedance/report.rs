@@ -19,8 +19,6 @@ const BIN_WIDTH_HZ: f64 = 1.0 / 0.003 / 512.0;
 /// Kirsch's VAF range over 110 trials (§4.7), fractions.
 const KIRSCH_VAF_RANGE: (f64, f64) = (0.78, 0.99);
 
-/// The paper's models in the order of its tables.
-
 /// How a number is shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Unit {
