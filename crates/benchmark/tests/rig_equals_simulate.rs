@@ -15,15 +15,15 @@ use benchmark::profile::ModelProfile;
 use benchmark::trial::{ProjectPaths, TrialSpec, run_trial, workspace_root};
 use muscle::params::ParameterFile;
 use muscle::stepping::{ReferenceStepping, Trajectory};
-use muscle::{ModelKind, ModelOptions, build_model};
+use muscle::{ModelId, ModelOptions, build_model};
 use rayon::prelude::*;
 
 /// The model alone at the rig's muscle step on the trial's input, sampled at the output
 /// interval: the length and control schedules on one time grid holding both schedules'
 /// breakpoints (linear between them, as the schedules are), the control resampled where the
 /// model's profile says the decks resample it.
-fn reference_forces(spec: &TrialSpec, paths: &ProjectPaths) -> Vec<(f64, f64)> {
-    let file = ParameterFile::load(paths.models_dir.join(spec.variant.parameter_file())).unwrap();
+fn reference_forces(spec: &TrialSpec) -> Vec<(f64, f64)> {
+    let file = ParameterFile::load(spec.profile.parameter_file(spec.variant)).unwrap();
     let mut model = build_model(spec.model(), &file, &ModelOptions::default()).unwrap();
     let mut times: Vec<f64> = spec
         .path_length_m
@@ -56,7 +56,7 @@ fn reference_forces(spec: &TrialSpec, paths: &ProjectPaths) -> Vec<(f64, f64)> {
 /// The worst difference of a trial against its reference, over its peak force.
 fn worst_relative_difference(spec: &TrialSpec, paths: &ProjectPaths) -> f64 {
     let record = run_trial(spec, paths).unwrap();
-    let reference = reference_forces(spec, paths);
+    let reference = reference_forces(spec);
     assert_eq!(record.len(), reference.len(), "{}", spec.id);
     let peak = reference.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
     assert!(peak > 0.0, "{}: the trial has a force", spec.id);
@@ -81,8 +81,8 @@ fn every_benchmark_trial_through_the_rig_equals_the_reference_stepping() {
         [&ForceLength, &ForceVelocity, &ActiveLengthening, &impedance];
     let mut plan = Vec::new();
     for experiment in experiments {
-        for kind in ModelKind::ALL {
-            for spec in experiment.trials(&ModelProfile::of(kind), Scope::Full) {
+        for kind in ModelId::BUILTIN {
+            for spec in experiment.trials(&ModelProfile::of(kind).unwrap(), Scope::Full) {
                 plan.push(spec);
             }
         }

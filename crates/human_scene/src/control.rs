@@ -36,7 +36,7 @@
 
 use std::collections::VecDeque;
 
-use muscle::ModelKind;
+use muscle::ModelId;
 use serde::{Deserialize, Serialize};
 
 use crate::muscles::Region;
@@ -84,8 +84,8 @@ impl ControlMode {
     }
 
     /// Whether the mode can drive `model`: `umat43-reflex` only VEXAT, the others every model.
-    pub fn applies_to(self, model: ModelKind) -> bool {
-        self != Self::Umat43Reflex || model == ModelKind::Vexat
+    pub fn applies_to(self, model: ModelId) -> bool {
+        self != Self::Umat43Reflex || model == ModelId::VEXAT
     }
 }
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use human_body::{MusclePoint, MuscleSet as MuscleSetFile};
 use muscle::vexat::{ReflexSettings, Vexat};
-use muscle::{Control, ModelKind, ModelOptions, build_model};
+use muscle::{Control, ModelId, ModelOptions, build_model};
 use rapier_actuator::{
     ControlSource, CoordinateKind, CoordinateTable, MovingTerm, MuscleActuator, MuscleHandle,
     MusclePath, MuscleSet, PathCoordinate, PathPoint, PointKind, ZxyAngle,
@@ -88,7 +88,7 @@ pub fn build_muscles(
     set: &MuscleSetFile,
     file: &Path,
     models: &Path,
-    model: ModelKind,
+    model: ModelId,
     body: &Body,
     world: &PhysicsWorld,
     muscles: &mut MuscleSet,

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use human_scene::scene_file::PostureAngle;
 use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneFile, RunSpec};
-use muscle::ModelKind;
+use muscle::ModelId;
 use rapier_actuator::{BodyPoses, JointTree, MusclePath};
 
 fn scene() -> PathBuf {
@@ -17,7 +17,7 @@ fn scene() -> PathBuf {
 
 fn build(file: HumanSceneFile) -> HumanRun {
     let spec = RunSpec {
-        model: ModelKind::Mat156,
+        model: ModelId::MAT156,
         control: ControlMode::Off,
         settings: ControlSettings::default(),
     };

@@ -2,7 +2,7 @@
 //! `vexat.md` §7.13), checked against values worked out by hand from the spec's rules.
 
 use muscle::params::ParameterFile;
-use muscle::registry::{Initialization, ModelKind, ModelOptions, build_model};
+use muscle::registry::{Initialization, ModelId, ModelOptions, build_model};
 use muscle::vexat::{
     DelayRingBuffer, RING_BUFFER_LEN, ReflexSettings, Vexat, VexatParams, reflex_excitation,
 };
@@ -198,7 +198,7 @@ fn force_control_is_a_clear_error_for_the_other_models_and_must_be_finite() {
         path_velocity_m_per_s: 0.0,
         control: Control::Force(5.0),
     };
-    for (kind, name) in [(ModelKind::Mat156, "mat156"), (ModelKind::Ehtm, "ehtm")] {
+    for (kind, name) in [(ModelId::MAT156, "mat156"), (ModelId::EHTM, "ehtm")] {
         let mut m = build_model(kind, &file, &options).unwrap();
         let want = ModelError::UnsupportedControl {
             model: name,

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 
 use benchmark::figure::{Color, Figure, Panel, Series, SeriesStyle};
 use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneError, HumanSceneFile};
-use muscle::{ModelKind, ModelOptions};
+use muscle::{ModelId, ModelOptions};
 use rapier_actuator::moment_arm::AxisMotion;
 use rapier_actuator::{
     BodyPoses, JointTree, MomentArmError, MusclePath, PathKinematics, Scene, SceneError, SceneFile,
@@ -143,7 +143,7 @@ fn load(file: &Path) -> Result<Model, MomentArmsError> {
     })?;
     // The geometry does not depend on the model or the control; the muscles stay off.
     let spec = human_scene::RunSpec {
-        model: ModelKind::Mat156,
+        model: ModelId::MAT156,
         control: ControlMode::Off,
         settings: ControlSettings::default(),
     };

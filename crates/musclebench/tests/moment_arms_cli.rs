@@ -245,7 +245,7 @@ fn human_scene_rows_match_the_library() {
     let run = HumanRun::build(
         HumanSceneFile::load(&scene).unwrap(),
         RunSpec {
-            model: muscle::ModelKind::Mat156,
+            model: muscle::ModelId::MAT156,
             control: ControlMode::Off,
             settings: ControlSettings::default(),
         },

@@ -5,7 +5,7 @@
 
 use muscle::params::ParameterFile;
 use muscle::stepping::{ControlKind, ReferenceStepping, Trajectory};
-use muscle::{ModelKind, ModelOptions, build_model};
+use muscle::{ModelId, ModelOptions, build_model};
 use rapier_actuator::convert::PoseF64;
 use rapier_actuator::{
     BodyMotion, ControlSource, MuscleActuator, MusclePath, MuscleSet, PathPoint,
@@ -31,7 +31,7 @@ fn stretch_trial(initial_length_m: f64, kind: ControlKind) -> Trajectory {
     Trajectory::new(time, length, control, kind).unwrap()
 }
 
-fn rig_against_reference(kind: ModelKind, control_kind: ControlKind, rigid_dt: f32) {
+fn rig_against_reference(kind: ModelId, control_kind: ControlKind, rigid_dt: f32) {
     let file = ParameterFile::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../models/catsoleus/hl2002.toml"
@@ -129,7 +129,7 @@ fn rig_against_reference(kind: ModelKind, control_kind: ControlKind, rigid_dt: f
     );
 }
 
-fn initial_path_length(file: &ParameterFile, kind: ModelKind) -> f64 {
+fn initial_path_length(file: &ParameterFile, kind: ModelId) -> f64 {
     let mut table = file.model_table(kind.name()).unwrap();
     table
         .number("initial_path_length_m", muscle::params::Bounds::Positive)
@@ -143,20 +143,20 @@ const RIGID_STEPS: [f32; 3] = [1.0 / 60.0, 1e-3, 1.23e-3];
 #[test]
 fn mat156_rig_matches_simulate() {
     for dt in RIGID_STEPS {
-        rig_against_reference(ModelKind::Mat156, ControlKind::Excitation, dt);
+        rig_against_reference(ModelId::MAT156, ControlKind::Excitation, dt);
     }
 }
 
 #[test]
 fn ehtm_rig_matches_simulate() {
     for dt in RIGID_STEPS {
-        rig_against_reference(ModelKind::Ehtm, ControlKind::Excitation, dt);
+        rig_against_reference(ModelId::EHTM, ControlKind::Excitation, dt);
     }
 }
 
 #[test]
 fn vexat_rig_matches_simulate() {
     for dt in RIGID_STEPS {
-        rig_against_reference(ModelKind::Vexat, ControlKind::Activation, dt);
+        rig_against_reference(ModelId::VEXAT, ControlKind::Activation, dt);
     }
 }
