@@ -403,12 +403,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 "{} muscles about `{coordinate}`, {} rows; wrote {}",
                 summary.muscles.len(),
                 summary.rows,
-                summary
-                    .files
-                    .iter()
-                    .map(|f| f.display().to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                file_list(&summary.files)
             );
             Ok(())
         }
@@ -435,16 +430,20 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 "{}: {} rigid steps; wrote {}",
                 file.display(),
                 summary.steps,
-                summary
-                    .files
-                    .iter()
-                    .map(|f| f.display().to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                file_list(&summary.files)
             );
             Ok(())
         }
     }
+}
+
+/// The files written, for the closing line of a command.
+fn file_list(files: &[PathBuf]) -> String {
+    files
+        .iter()
+        .map(|f| f.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn initialization(init: Init) -> Initialization {

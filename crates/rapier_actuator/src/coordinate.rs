@@ -9,7 +9,7 @@ use rapier3d::dynamics::RigidBodyHandle;
 use rapier3d::math::glamx::glam::{DMat3, DQuat, DVec3};
 
 use crate::error::ActuatorError;
-use crate::path::BodyMotion;
+use crate::motion::BodyMotion;
 
 /// How a [`PathCoordinate`] reads the relative rotation `R` of the child joint frame in the
 /// parent joint frame.

@@ -78,6 +78,7 @@ pub mod convert;
 pub mod coordinate;
 mod error;
 pub mod moment_arm;
+pub mod motion;
 pub mod path;
 #[cfg(feature = "rerun")]
 pub mod record;
