@@ -614,11 +614,4 @@ impl Body {
     pub fn multibody(&self) -> MultibodyIndex {
         self.multibody
     }
-
-    /// A reference-pose rotation helper: the rotation `Rz(a)·Rx(b)·Ry(c)`.
-    pub fn zxy_rotation(angles: [f64; 3]) -> DQuat {
-        DQuat::from_rotation_z(angles[0])
-            * DQuat::from_rotation_x(angles[1])
-            * DQuat::from_rotation_y(angles[2])
-    }
 }

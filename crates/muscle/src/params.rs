@@ -109,11 +109,6 @@ impl ParameterFile {
             .unwrap_or_default()
     }
 
-    /// Whether the file has a table for `model`.
-    pub fn has_model(&self, model: &str) -> bool {
-        self.root.get(model).is_some_and(toml::Value::is_table)
-    }
-
     /// A reader over the table of `model`, or [`ParamError::MissingModel`].
     pub fn model_table(&self, model: &str) -> Result<TableReader<'_>, ParamError> {
         match self.root.get(model) {
@@ -593,7 +588,7 @@ mod tests {
         );
         let registry = Registry::builtin().with(ModelId::new(&HILL)).unwrap();
         let f = ParameterFile::parse_in(&text, "test.toml", &registry).unwrap();
-        assert!(f.has_model("hill"));
+        assert!(f.model_table("hill").is_ok());
     }
 
     #[test]
