@@ -121,6 +121,9 @@ pub struct RunResult {
     pub validity: Vec<(String, ValidityRecord)>,
 }
 
+/// Where VEXAT's excitation `e` is among its diagnostics (`umat43-reflex` reads it).
+const VEXAT_EXCITATION: usize = muscle::vexat::diagnostic_index("excitation");
+
 /// A run in progress.
 pub struct HumanRun {
     file: HumanSceneFile,
@@ -353,14 +356,9 @@ impl HumanRun {
             let Some(actuator) = self.muscles.get(m.handle) else {
                 continue;
             };
-            let model = actuator.model();
-            if let Some(k) = model
-                .diagnostic_names()
-                .iter()
-                .position(|n| *n == "excitation")
-            {
-                self.controller
-                    .note_model_excitation(time_s, i, model.diagnostics()[k]);
+            // Every muscle of this mode is a VEXAT model (checked at build).
+            if let Some(&excitation) = actuator.model().diagnostics().get(VEXAT_EXCITATION) {
+                self.controller.note_model_excitation(time_s, i, excitation);
             }
         }
     }

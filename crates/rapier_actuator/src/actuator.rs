@@ -151,23 +151,10 @@ impl MuscleActuator {
     pub fn point_forces(&self) -> impl Iterator<Item = PointForce> + '_ {
         let k = &self.kinematics;
         let tension = self.applied_tension_n;
-        let segments = k.directions.len();
-        (0..k.points_m.len()).map(move |j| {
-            let after = if j < segments {
-                k.directions[j]
-            } else {
-                DVec3::ZERO
-            };
-            let before = if j > 0 {
-                k.directions[j - 1]
-            } else {
-                DVec3::ZERO
-            };
-            PointForce {
-                body: k.bodies[j],
-                point_m: k.points_m[j],
-                force_n: (after - before) * tension,
-            }
+        (0..k.points_m.len()).map(move |j| PointForce {
+            body: k.bodies[j],
+            point_m: k.points_m[j],
+            force_n: k.unit_point_force(j) * tension,
         })
     }
 }

@@ -117,6 +117,19 @@ pub struct PathKinematics {
 }
 
 impl PathKinematics {
+    /// The force a unit tension exerts at point `j` of those on the path: `u_j − u_{j−1}`
+    /// (`u` the unit segment vectors, 0 beyond the ends), pulling the point along its
+    /// segments. Moving a point by `δp` changes the path length by `−δp·(u_j − u_{j−1})`.
+    #[inline]
+    pub fn unit_point_force(&self, j: usize) -> DVec3 {
+        let after = self.directions.get(j).copied().unwrap_or(DVec3::ZERO);
+        let before = match j {
+            0 => DVec3::ZERO,
+            _ => self.directions.get(j - 1).copied().unwrap_or(DVec3::ZERO),
+        };
+        after - before
+    }
+
     /// Calls `apply(body, force_n, point_m)` for the point forces of a tension `tension_n`
     /// along the path: on each segment between two bodies, a pull along the segment on each
     /// end towards the other (segments within one body cancel and are skipped). The work of
@@ -352,19 +365,9 @@ impl MusclePath {
         out.coordinate_length_gradients_m_per_rad.clear();
         out.coordinate_length_gradients_m_per_rad
             .resize(self.coordinates.len(), 0.0);
-        let segments = out.directions.len();
         for &(j, coordinate, slope) in &out.moving_point_slopes {
-            let before = if j > 0 {
-                out.directions[j - 1]
-            } else {
-                DVec3::ZERO
-            };
-            let after = if j < segments {
-                out.directions[j]
-            } else {
-                DVec3::ZERO
-            };
-            out.coordinate_length_gradients_m_per_rad[coordinate] += slope.dot(before - after);
+            let pull = out.unit_point_force(j);
+            out.coordinate_length_gradients_m_per_rad[coordinate] -= slope.dot(pull);
         }
         Ok(())
     }

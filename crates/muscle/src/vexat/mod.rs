@@ -82,7 +82,7 @@ pub use derived::{
     DYNAMICS_CURVE_TOLERANCE, SQRT_MACHINE_EPSILON, SarcomereGeometry, VexatConstants,
     smooth_switch,
 };
-pub use diagnostics::{DIAGNOSTIC_COUNT, DIAGNOSTIC_NAMES, Diagnostics};
+pub use diagnostics::{DIAGNOSTIC_COUNT, DIAGNOSTIC_NAMES, Diagnostics, diagnostic_index};
 pub use dynamics::{
     CallOutput, Derivatives, States, activation_rate, control_force, control_signals, evaluate,
     titin_bond_activation,

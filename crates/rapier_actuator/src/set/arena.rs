@@ -21,16 +21,15 @@ struct Slot {
 pub(crate) struct Arena {
     slots: Vec<Slot>,
     free: Vec<u32>,
-    len: usize,
 }
 
 impl Arena {
+    /// The slots in use.
     pub fn len(&self) -> usize {
-        self.len
+        self.slots.len() - self.free.len()
     }
 
     pub fn insert(&mut self, actuator: MuscleActuator) -> MuscleHandle {
-        self.len += 1;
         if let Some(index) = self.free.pop() {
             let slot = &mut self.slots[index as usize];
             slot.actuator = Some(actuator);
@@ -58,7 +57,6 @@ impl Arena {
         // A new generation, so that the old handle stays dead once the slot is reused.
         slot.generation = slot.generation.wrapping_add(1);
         self.free.push(handle.index);
-        self.len -= 1;
         Some(actuator)
     }
 
