@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use muscle::curves::LinearCurve;
+use muscle::curves::{Beyond, LinearCurve, interpolate};
 use muscle::{ModelId, ModelOptions, Registry};
 use rapier_actuator::scene::{DriverSpec, DriverTarget, MuscleSpec, ProbeSpec};
 use rapier_actuator::skeleton::JointModel;
@@ -33,15 +33,10 @@ impl Schedule {
         Self::new(vec![0.0, end_s], vec![value, value])
     }
 
-    /// The value at `time_s`.
+    /// The value at `time_s`: linear between the points, held beyond them
+    /// ([`muscle::curves::interpolate`] with [`Beyond::Hold`]).
     pub fn at(&self, time_s: f64) -> f64 {
-        crate::analysis::interpolate::interp_linear(
-            &self.time_s,
-            &self.value,
-            time_s.clamp(self.time_s[0], self.time_s[self.time_s.len() - 1]),
-            crate::analysis::interpolate::Extrapolation::None,
-        )
-        .unwrap_or(self.value[0])
+        interpolate(&self.time_s, &self.value, time_s, Beyond::Hold).0
     }
 
     fn curve(&self, trial: &str, what: &str) -> Result<LinearCurve, BenchmarkError> {

@@ -1,6 +1,7 @@
 //! The muscle-set file (`muscles.toml`): the 70 lines of action in link frames, with their
 //! architecture, written from and read back into [`MuscleSet`].
 
+use muscle::curves::{Beyond, interpolate};
 use serde::{Deserialize, Serialize};
 
 use crate::sheet::{PointKind, Sheet};
@@ -209,9 +210,10 @@ pub struct PointTable {
 }
 
 impl PointTable {
-    /// The component at `coordinate_rad`, interpolated linearly, constant beyond the ends.
+    /// The component at `coordinate_rad`, interpolated linearly, constant beyond the ends
+    /// ([`muscle::curves::interpolate`] with [`Beyond::Hold`]).
     pub fn evaluate(&self, coordinate_rad: f64) -> f64 {
-        crate::sheet::evaluate_table(&self.coordinate_rad, &self.position_m, coordinate_rad)
+        interpolate(&self.coordinate_rad, &self.position_m, coordinate_rad, Beyond::Hold).0
     }
 }
 

@@ -10,6 +10,7 @@ use std::fmt;
 use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 
+use muscle::curves::{Beyond, interpolate};
 use serde::de::{DeserializeOwned, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use serde_json::Value;
@@ -313,32 +314,10 @@ pub struct CoordinateTable {
 
 impl CoordinateTable {
     /// The position component at `coordinate_rad`, interpolated linearly and held constant
-    /// beyond the ends of the table.
+    /// beyond the ends of the table ([`muscle::curves::interpolate`] with [`Beyond::Hold`]).
     pub fn evaluate(&self, coordinate_rad: f64) -> f64 {
-        evaluate_table(&self.coordinate_rad, &self.position_m, coordinate_rad)
+        interpolate(&self.coordinate_rad, &self.position_m, coordinate_rad, Beyond::Hold).0
     }
-}
-
-/// Linear interpolation in a table with non-decreasing `x`, constant beyond its ends.
-pub(crate) fn evaluate_table(x: &[f64], y: &[f64], at: f64) -> f64 {
-    let n = x.len().min(y.len());
-    if n == 0 {
-        return 0.0;
-    }
-    if at <= x[0] {
-        return y[0];
-    }
-    for i in 1..n {
-        if at <= x[i] {
-            let span = x[i] - x[i - 1];
-            if span <= 0.0 {
-                return y[i];
-            }
-            let t = (at - x[i - 1]) / span;
-            return y[i - 1] + t * (y[i] - y[i - 1]);
-        }
-    }
-    y[n - 1]
 }
 
 /// A JSON object's entries in file order (serde_json's own map sorts its keys).

@@ -5,6 +5,7 @@
 //! The coordinate is read from the bodies, never from the joint solver, so it works the same
 //! with impulse joints, multibody joints, or bodies that are not jointed at all.
 
+use muscle::curves::{Beyond, interpolate};
 use rapier3d::dynamics::RigidBodyHandle;
 use rapier3d::math::glamx::glam::{DMat3, DQuat, DVec3};
 
@@ -197,22 +198,11 @@ impl CoordinateTable {
         }
     }
 
-    /// The value at `q` and its slope with respect to `q` (0 beyond the table).
+    /// The value at `q` and its slope with respect to `q`: linear between the entries, held
+    /// (slope 0) beyond the table ([`muscle::curves::interpolate`] with [`Beyond::Hold`]).
     #[inline]
     pub fn value_and_slope(&self, q: f64) -> (f64, f64) {
-        let xs = &self.coordinate_rad;
-        let n = xs.len();
-        if q <= xs[0] {
-            return (self.value_m[0], 0.0);
-        }
-        if q >= xs[n - 1] {
-            return (self.value_m[n - 1], 0.0);
-        }
-        let i = xs.partition_point(|&x| x < q);
-        let (x0, x1) = (xs[i - 1], xs[i]);
-        let (y0, y1) = (self.value_m[i - 1], self.value_m[i]);
-        let slope = (y1 - y0) / (x1 - x0);
-        (y0 + slope * (q - x0), slope)
+        interpolate(&self.coordinate_rad, &self.value_m, q, Beyond::Hold)
     }
 }
 

@@ -1,6 +1,8 @@
 //! Linear interpolation, evenly spaced grids and root-mean-square errors: the building blocks
 //! of every comparison between a model trace and a data set.
 
+use muscle::curves::{Beyond, interpolate};
+
 /// What linear interpolation does outside the sampled range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Extrapolation {
@@ -10,10 +12,13 @@ pub enum Extrapolation {
     None,
 }
 
-/// The value at `x` of the piecewise-linear function through `(xs[i], ys[i])`.
+/// The value at `x` of the piecewise-linear function through `(xs[i], ys[i])`:
+/// [`muscle::curves::interpolate`], with no value outside the sampled range unless
+/// `extrapolation` extends it.
 ///
-/// `xs` must be sorted ascending (equal neighbours are allowed; the later one wins) and
-/// `xs` and `ys` of equal length with at least two points; otherwise `None`.
+/// `xs` must be sorted ascending (a repeated abscissa is a step, worth its left side there) and
+/// `xs` and `ys` of equal length with at least two points; otherwise, or for a non-finite `x`,
+/// `None`.
 ///
 /// ```
 /// use benchmark::analysis::interpolate::{Extrapolation, interp_linear};
@@ -30,17 +35,7 @@ pub fn interp_linear(xs: &[f64], ys: &[f64], x: f64, extrapolation: Extrapolatio
     if (x < xs[0] || x > xs[n - 1]) && extrapolation == Extrapolation::None {
         return None;
     }
-    // The segment [xs[i], xs[i + 1]] that holds x (the first or last one outside the range).
-    let i = match xs.partition_point(|&v| v <= x) {
-        0 => 0,
-        k if k >= n => n - 2,
-        k => k - 1,
-    };
-    let (x0, x1, y0, y1) = (xs[i], xs[i + 1], ys[i], ys[i + 1]);
-    if x1 == x0 {
-        return Some(y1);
-    }
-    Some(y0 + (y1 - y0) * (x - x0) / (x1 - x0))
+    Some(interpolate(xs, ys, x, Beyond::Extend).0)
 }
 
 /// Sorts the points `(xs[i], ys[i])` by `x`, for interpolation through data digitised in any

@@ -1,5 +1,7 @@
 //! Piecewise-linear load curves (`ehtm_mat156.md` §A.4 and §1.1).
 
+use super::interpolate::{Beyond, interpolate};
+
 /// A piecewise-linear curve `y(x)` through points with non-decreasing abscissae.
 ///
 /// * Inside `[x_first, x_last]` the value is interpolated linearly between the two points that
@@ -19,8 +21,6 @@
 pub struct LinearCurve {
     x: Vec<f64>,
     y: Vec<f64>,
-    first_slope: f64,
-    last_slope: f64,
 }
 
 /// Why a set of points does not make a [`LinearCurve`].
@@ -79,20 +79,10 @@ impl LinearCurve {
         if let Some(index) = (1..x.len()).find(|&i| x[i] < x[i - 1]) {
             return Err(LinearCurveError::Decreasing { index });
         }
-        let n = x.len();
-        let first = (1..n).find(|&i| x[i] > x[i - 1]);
-        let last = (1..n).rev().find(|&i| x[i] > x[i - 1]);
-        let (Some(first), Some(last)) = (first, last) else {
+        if x[x.len() - 1] == x[0] {
             return Err(LinearCurveError::ZeroWidth);
-        };
-        let first_slope = (y[first] - y[first - 1]) / (x[first] - x[first - 1]);
-        let last_slope = (y[last] - y[last - 1]) / (x[last] - x[last - 1]);
-        Ok(Self {
-            x,
-            y,
-            first_slope,
-            last_slope,
-        })
+        }
+        Ok(Self { x, y })
     }
 
     /// The abscissae.
@@ -105,23 +95,11 @@ impl LinearCurve {
         &self.y
     }
 
-    /// The value at `x`: linear interpolation inside, linear extrapolation outside.
+    /// The value at `x`: linear interpolation inside, linear extrapolation outside
+    /// ([`interpolate`] with [`Beyond::Extend`]).
     #[inline]
     pub fn evaluate(&self, x: f64) -> f64 {
-        let xs = &self.x;
-        let n = xs.len();
-        if x <= xs[0] {
-            return self.y[0] + self.first_slope * (x - xs[0]);
-        }
-        if x >= xs[n - 1] {
-            return self.y[n - 1] + self.last_slope * (x - xs[n - 1]);
-        }
-        // First index with xs[i] >= x; xs[0] < x < xs[n-1] so 1 <= i <= n-1 and the segment
-        // [i-1, i] has non-zero width (xs[i-1] < x <= xs[i]).
-        let i = xs.partition_point(|&xi| xi < x);
-        let (x0, x1) = (xs[i - 1], xs[i]);
-        let (y0, y1) = (self.y[i - 1], self.y[i]);
-        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+        interpolate(&self.x, &self.y, x, Beyond::Extend).0
     }
 
     /// The curve resampled at `points` evenly spaced abscissae over `[x_first, x_last]`,
