@@ -121,7 +121,7 @@ pub fn parameter_file_text(
     ));
     doc.comment(&format!(
         "l_opt {} m, l_ts {} m, alpha {} rad; reference path length {} m (every joint angle 0).",
-        muscle.optimal_fiber_length_m,
+        muscle.optimal_fibre_length_m,
         muscle.tendon_slack_length_m,
         muscle.pennation_angle_at_optimal_rad,
         muscle.reference_pose_path_length_m
@@ -179,7 +179,7 @@ fn write_mat156(doc: &mut Document, muscle: &HumanMuscle, params: &ParamsSheet) 
         m.optimal_length_along_tendon_m(),
         &format!(
             "l_ref = l_opt*cos(alpha) = {} m * cos({}) (§3.3; JSON MAT_156.per_muscle_rule.l_ref)",
-            m.optimal_fiber_length_m, m.pennation_angle_at_optimal_rad
+            m.optimal_fibre_length_m, m.pennation_angle_at_optimal_rad
         ),
     );
     doc.number(
@@ -313,7 +313,7 @@ fn write_ehtm(doc: &mut Document, muscle: &HumanMuscle, params: &ParamsSheet) {
         m.optimal_length_along_tendon_m(),
         &format!(
             "lCEopt, cm(10) = l_opt*cos(alpha) = {} m * cos({}) (§1.3; JSON EHTM.per_muscle_rule.lCEopt)",
-            m.optimal_fiber_length_m, m.pennation_angle_at_optimal_rad
+            m.optimal_fibre_length_m, m.pennation_angle_at_optimal_rad
         ),
     );
     doc.number(
@@ -541,8 +541,8 @@ fn write_vexat(doc: &mut Document, muscle: &HumanMuscle, params: &ParamsSheet) {
     );
     doc.number(
         "optimal_fibre_length_m",
-        m.optimal_fiber_length_m,
-        "cm(6) lceOpt = l_opt, sheet optimal_fiber_length_m (§2.3; JSON VEXAT.per_muscle_rule.lceOpt)",
+        m.optimal_fibre_length_m,
+        "cm(6) lceOpt = l_opt, sheet key optimal_fiber_length_m (§2.3; JSON VEXAT.per_muscle_rule.lceOpt)",
     );
     doc.number(
         "optimal_pennation_angle_deg",

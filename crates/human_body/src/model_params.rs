@@ -53,7 +53,7 @@ pub struct HumanMuscle {
     /// Maximum isometric force `Fmax` (N).
     pub max_isometric_force_n: f64,
     /// Optimal fibre length `l_opt` (m).
-    pub optimal_fiber_length_m: f64,
+    pub optimal_fibre_length_m: f64,
     /// Tendon slack length `l_ts` (m).
     pub tendon_slack_length_m: f64,
     /// Pennation at optimal fibre length `α` (rad).
@@ -75,7 +75,7 @@ impl HumanMuscle {
             sheet_names: vec![muscle.name.clone()],
             group: muscle.group.clone(),
             max_isometric_force_n: muscle.max_isometric_force_n,
-            optimal_fiber_length_m: muscle.optimal_fiber_length_m,
+            optimal_fibre_length_m: muscle.optimal_fibre_length_m,
             tendon_slack_length_m: muscle.tendon_slack_length_m,
             pennation_angle_at_optimal_rad: muscle.pennation_angle_at_optimal_rad,
             reference_pose_path_length_m: muscle.reference_pose_path_length_m,
@@ -90,7 +90,7 @@ impl HumanMuscle {
     /// `l_opt·cos α` (m): the optimal fibre length along the tendon, EHTM's `lCEopt` and
     /// MAT_156's `l_ref`.
     pub fn optimal_length_along_tendon_m(&self) -> f64 {
-        self.optimal_fiber_length_m * self.pennation_angle_at_optimal_rad.cos()
+        self.optimal_fibre_length_m * self.pennation_angle_at_optimal_rad.cos()
     }
 
     /// `α` in degrees: VEXAT's `alphaOptD`.
@@ -129,8 +129,8 @@ pub fn distinct_muscles(sheet: &Sheet) -> Result<Vec<HumanMuscle>, ModelParamsEr
             ),
             (
                 "optimal_fiber_length_m",
-                left.optimal_fiber_length_m,
-                right.optimal_fiber_length_m,
+                left.optimal_fibre_length_m,
+                right.optimal_fibre_length_m,
             ),
             (
                 "tendon_slack_length_m",

@@ -91,7 +91,7 @@ pub struct MuscleLine {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_isometric_force_unscaled_n: Option<f64>,
     /// Optimal fibre length (m).
-    pub optimal_fiber_length_m: f64,
+    pub optimal_fibre_length_m: f64,
     /// Tendon slack length (m).
     pub tendon_slack_length_m: f64,
     /// Pennation angle at optimal fibre length (rad).
@@ -307,7 +307,7 @@ impl MuscleSet {
                 source_type: muscle.source_type.clone(),
                 max_isometric_force_n: muscle.max_isometric_force_n,
                 max_isometric_force_unscaled_n: muscle.max_isometric_force_unscaled_n,
-                optimal_fiber_length_m: muscle.optimal_fiber_length_m,
+                optimal_fibre_length_m: muscle.optimal_fibre_length_m,
                 tendon_slack_length_m: muscle.tendon_slack_length_m,
                 pennation_angle_at_optimal_rad: muscle.pennation_angle_at_optimal_rad,
                 max_contraction_velocity_lo_per_s: muscle

@@ -108,7 +108,7 @@ pub fn scale(sheet: &Sheet, stature_m: f64, mass_kg: f64) -> Result<Sheet, Scale
         if let Some(unscaled) = &mut muscle.max_isometric_force_unscaled_n {
             *unscaled *= f.force;
         }
-        muscle.optimal_fiber_length_m *= s;
+        muscle.optimal_fibre_length_m *= s;
         muscle.tendon_slack_length_m *= s;
         muscle.reference_pose_path_length_m *= s;
         for point in &mut muscle.points {

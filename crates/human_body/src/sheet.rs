@@ -247,7 +247,7 @@ pub struct Muscle {
     /// Maximum isometric force before Mortensen's strength scaling (N; neck muscles only).
     pub max_isometric_force_unscaled_n: Option<f64>,
     /// Optimal fibre length (m).
-    pub optimal_fiber_length_m: f64,
+    pub optimal_fibre_length_m: f64,
     /// Tendon slack length (m).
     pub tendon_slack_length_m: f64,
     /// Pennation angle at optimal fibre length (rad).
@@ -438,7 +438,8 @@ struct RawMuscle {
     max_isometric_force_n: f64,
     #[serde(rename = "max_isometric_force_unscaled_N", default)]
     max_isometric_force_unscaled_n: Option<f64>,
-    optimal_fiber_length_m: f64,
+    #[serde(rename = "optimal_fiber_length_m")] // the sheet's spelling
+    optimal_fibre_length_m: f64,
     tendon_slack_length_m: f64,
     pennation_angle_at_optimal_rad: f64,
     max_contraction_velocity_lo_per_s: Option<f64>,
@@ -992,7 +993,7 @@ fn read_muscle(
         source_type: raw.source_type,
         max_isometric_force_n: raw.max_isometric_force_n,
         max_isometric_force_unscaled_n: raw.max_isometric_force_unscaled_n,
-        optimal_fiber_length_m: raw.optimal_fiber_length_m,
+        optimal_fibre_length_m: raw.optimal_fibre_length_m,
         tendon_slack_length_m: raw.tendon_slack_length_m,
         pennation_angle_at_optimal_rad: raw.pennation_angle_at_optimal_rad,
         max_contraction_velocity_lo_per_s: raw.max_contraction_velocity_lo_per_s,

@@ -72,7 +72,7 @@ fn muscle_set_carries_the_sheet_architecture_and_points() {
     for (line, muscle) in set.muscles.iter().zip(&sheet.muscles) {
         assert_eq!(line.name, muscle.name);
         assert_eq!(line.max_isometric_force_n, muscle.max_isometric_force_n);
-        assert_eq!(line.optimal_fiber_length_m, muscle.optimal_fiber_length_m);
+        assert_eq!(line.optimal_fibre_length_m, muscle.optimal_fibre_length_m);
         assert_eq!(line.tendon_slack_length_m, muscle.tendon_slack_length_m);
         assert_eq!(
             line.pennation_angle_at_optimal_rad,
@@ -110,7 +110,7 @@ fn muscle_set_carries_the_sheet_architecture_and_points() {
     assert_eq!(
         (
             soleus.max_isometric_force_n,
-            soleus.optimal_fiber_length_m,
+            soleus.optimal_fibre_length_m,
             soleus.tendon_slack_length_m
         ),
         (3549.0, 0.05, 0.25)

@@ -44,7 +44,7 @@ fn mass_scales_masses_inertias_and_forces() {
     close(total, 88.0, "total mass");
     let soleus = heavier.muscle("soleus_r").unwrap();
     assert!((soleus.max_isometric_force_n - 3549.0 * 1.0931035).abs() < 1e-3);
-    assert_eq!(soleus.optimal_fiber_length_m, 0.05);
+    assert_eq!(soleus.optimal_fibre_length_m, 0.05);
     assert_eq!(soleus.tendon_slack_length_m, 0.25);
     assert_eq!(heavier.conventions.body_mass_kg, 88.0);
 }
@@ -71,7 +71,7 @@ fn stature_scales_lengths_and_inertias_but_not_masses() {
         .unwrap();
     close(knee[1], -0.4354911, "knee origin y -0.395901 x 1.1");
     let soleus = taller.muscle("soleus_r").unwrap();
-    close(soleus.optimal_fiber_length_m, 0.055, "l_opt 0.05 x 1.1");
+    close(soleus.optimal_fibre_length_m, 0.055, "l_opt 0.05 x 1.1");
     close(soleus.tendon_slack_length_m, 0.275, "l_ts 0.25 x 1.1");
     close(soleus.reference_pose_path_length_m, 0.32054, "0.2914 x 1.1");
     assert_eq!(soleus.max_isometric_force_n, 3549.0);

@@ -51,7 +51,7 @@ pub struct BodyMuscle {
     /// Its region.
     pub region: Region,
     /// Optimal fibre length, m.
-    pub optimal_fiber_length_m: f64,
+    pub optimal_fibre_length_m: f64,
     /// The parameter file.
     pub parameters: PathBuf,
     /// Its handle.
@@ -230,7 +230,7 @@ pub fn build_muscles(
             name: line.name.clone(),
             group: line.group.clone(),
             region: Region::of_group(&line.group),
-            optimal_fiber_length_m: line.optimal_fiber_length_m,
+            optimal_fibre_length_m: line.optimal_fibre_length_m,
             parameters,
             handle,
         });

@@ -467,7 +467,7 @@ impl HumanRun {
         self.controller.update(t, dt, |i| {
             let m = &body_muscles[i];
             muscles.get(m.handle).map_or(0.0, |a| {
-                a.kinematics().velocity_m_per_s / m.optimal_fiber_length_m
+                a.kinematics().velocity_m_per_s / m.optimal_fibre_length_m
             })
         });
         self.apply_controls();
