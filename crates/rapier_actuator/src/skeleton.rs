@@ -12,6 +12,10 @@ use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 
 use crate::convert::PoseF64;
 
+mod urdf_rules;
+
+pub use urdf_rules::TRIANGLE_TOLERANCE;
+
 /// How the URDF joints become Rapier joints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointModel {
@@ -96,13 +100,33 @@ pub fn compose(a: &PoseF64, b: &PoseF64) -> PoseF64 {
 /// Why a URDF could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum SkeletonError {
-    /// The URDF file cannot be read or parsed.
-    #[error("{file}: not a valid URDF: {message}")]
+    /// The URDF file cannot be read.
+    #[error("{file}: cannot read the URDF: {source}")]
+    Read {
+        /// The file.
+        file: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The URDF file is not valid URDF XML.
+    #[error("{file}: not a valid URDF: {source}")]
     Urdf {
         /// The file.
         file: PathBuf,
-        /// The loader's message.
-        message: String,
+        /// The parser's error.
+        #[source]
+        source: urdf_rs::UrdfError,
+    },
+    /// The URDF parses but breaks a rule of [`Skeleton::load`] (link graph, masses, inertias).
+    #[error("{file}: {element}: {problem}")]
+    Invalid {
+        /// The file.
+        file: PathBuf,
+        /// The link or joint, e.g. ``joint `knee_r` ``.
+        element: String,
+        /// What is wrong, with the value and the rule.
+        problem: String,
     },
 }
 
@@ -116,6 +140,12 @@ pub struct Skeleton {
 impl Skeleton {
     /// Loads `urdf` into the sets. Every link becomes a body (links that are pure frames are
     /// kept, so attachment frames can be named); `fixed_root` makes the root links fixed.
+    ///
+    /// The file is read with `urdf-rs` and checked before `rapier3d-urdf` builds anything: link
+    /// and joint names unique, joints between existing, distinct links forming a tree, masses
+    /// finite and non-negative, the inertia of a link with mass positive definite and
+    /// physical (its principal moments satisfy the triangle inequality); see
+    /// [`SkeletonError::Invalid`].
     pub fn load(
         urdf: &Path,
         joint_model: JointModel,
@@ -131,11 +161,17 @@ impl Skeleton {
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
             ..UrdfLoaderOptions::default()
         };
-        let (robot, raw) =
-            UrdfRobot::from_file(urdf, options, None).map_err(|e| SkeletonError::Urdf {
-                file: urdf.to_path_buf(),
-                message: format!("{e:#}").replace('\n', " "),
-            })?;
+        let text = std::fs::read_to_string(urdf).map_err(|source| SkeletonError::Read {
+            file: urdf.to_path_buf(),
+            source,
+        })?;
+        let raw = urdf_rs::read_from_string(&text).map_err(|source| SkeletonError::Urdf {
+            file: urdf.to_path_buf(),
+            source,
+        })?;
+        urdf_rules::check(&raw, urdf)?;
+        let mesh_dir = urdf.parent().unwrap_or(Path::new("."));
+        let robot = UrdfRobot::from_robot(&raw, options, mesh_dir);
         let link_indices: Vec<usize> = robot.links.iter().map(|l| l.urdf_link_index).collect();
         let handles = match joint_model {
             JointModel::Impulse => {

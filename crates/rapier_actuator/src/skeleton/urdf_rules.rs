@@ -1,0 +1,180 @@
+//! The rules a URDF must satisfy before `rapier3d-urdf` builds bodies and joints from it, which
+//! it does without checking (a joint naming a missing link panics inside it; a negative mass
+//! gives a body that accelerates against the forces on it).
+//!
+//! * Link names and joint names are unique.
+//! * Every joint names a parent and a child link of the file, different links, and no link is
+//!   the child of two joints; following the joints from child to parent never returns to a
+//!   link already passed (the links form a forest).
+//! * Every link's mass is finite and non-negative. A link of mass 0 is a frame: its inertia
+//!   must be 0 too. A link with mass has an inertia matrix whose principal moments are finite
+//!   and positive and satisfy the triangle inequality (each at most the sum of the other two,
+//!   as for every physical body), to a relative tolerance of [`TRIANGLE_TOLERANCE`].
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::Matrix3;
+
+use super::SkeletonError;
+
+/// Relative tolerance of the triangle inequality of the principal moments of inertia: a moment
+/// may exceed the sum of the other two by this fraction of that sum (rounded inertias of thin
+/// rods and plates sit on the bound).
+pub const TRIANGLE_TOLERANCE: f64 = 1e-6;
+
+/// Checks `robot`, read from `file`, against the rules of this module.
+pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonError> {
+    let invalid = |element: String, problem: String| SkeletonError::Invalid {
+        file: file.to_path_buf(),
+        element,
+        problem,
+    };
+    let mut links: HashMap<&str, usize> = HashMap::new();
+    for (index, link) in robot.links.iter().enumerate() {
+        if links.insert(link.name.as_str(), index).is_some() {
+            return Err(invalid(
+                format!("link `{}`", link.name),
+                "the name is used by two links".to_string(),
+            ));
+        }
+        check_inertial(&link.inertial)
+            .map_err(|problem| invalid(format!("link `{}` <inertial>", link.name), problem))?;
+    }
+    let mut joint_names: HashMap<&str, ()> = HashMap::new();
+    let mut parent_of: HashMap<&str, (&str, &str)> = HashMap::new();
+    for joint in &robot.joints {
+        let element = || format!("joint `{}`", joint.name);
+        if joint_names.insert(joint.name.as_str(), ()).is_some() {
+            return Err(invalid(element(), "the name is used by two joints".to_string()));
+        }
+        for (role, link) in [("parent", &joint.parent.link), ("child", &joint.child.link)] {
+            if !links.contains_key(link.as_str()) {
+                return Err(invalid(
+                    element(),
+                    format!("its {role} link `{link}` is not a link of the file"),
+                ));
+            }
+        }
+        if joint.parent.link == joint.child.link {
+            return Err(invalid(
+                element(),
+                format!("link `{}` is both its parent and its child", joint.child.link),
+            ));
+        }
+        if let Some((other, _)) = parent_of.insert(
+            joint.child.link.as_str(),
+            (joint.name.as_str(), joint.parent.link.as_str()),
+        ) {
+            return Err(invalid(
+                element(),
+                format!(
+                    "link `{}` is already the child of joint `{other}`",
+                    joint.child.link
+                ),
+            ));
+        }
+    }
+    // Each link has at most one parent: a walk towards the root that takes more steps than
+    // there are links has gone round a loop.
+    for joint in &robot.joints {
+        let mut link = joint.child.link.as_str();
+        for _ in 0..=robot.links.len() {
+            match parent_of.get(link) {
+                Some((_, parent)) => link = parent,
+                None => break,
+            }
+        }
+        if parent_of.contains_key(link) {
+            return Err(invalid(
+                format!("joint `{}`", joint.name),
+                "the joints form a loop: a link is its own ancestor".to_string(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The mass and inertia rules for one link; the problem in words otherwise.
+fn check_inertial(inertial: &urdf_rs::Inertial) -> Result<(), String> {
+    let mass = inertial.mass.value;
+    let i = &inertial.inertia;
+    let entries = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
+    if !mass.is_finite() || mass < 0.0 {
+        return Err(format!(
+            "mass = {mass} kg: masses must be finite and non-negative"
+        ));
+    }
+    if let Some(value) = entries.iter().find(|v| !v.is_finite()) {
+        return Err(format!(
+            "inertia entry = {value}: inertia entries must be finite"
+        ));
+    }
+    if mass == 0.0 {
+        return match entries.iter().any(|&v| v != 0.0) {
+            true => Err(
+                "mass = 0 kg with a non-zero inertia: a link of mass 0 is a frame, its inertia 0"
+                    .to_string(),
+            ),
+            false => Ok(()),
+        };
+    }
+    let matrix = Matrix3::new(
+        i.ixx, i.ixy, i.ixz, //
+        i.ixy, i.iyy, i.iyz, //
+        i.ixz, i.iyz, i.izz,
+    );
+    let mut moments: Vec<f64> = matrix.symmetric_eigenvalues().iter().copied().collect();
+    moments.sort_by(f64::total_cmp);
+    let [smallest, middle, largest] = [moments[0], moments[1], moments[2]];
+    if smallest <= 0.0 {
+        return Err(format!(
+            "principal moments of inertia {smallest:.6e}, {middle:.6e}, {largest:.6e} kg m²: \
+             a link with mass needs positive principal moments"
+        ));
+    }
+    let sum = smallest + middle;
+    if largest > sum * (1.0 + TRIANGLE_TOLERANCE) {
+        return Err(format!(
+            "principal moments of inertia {smallest:.6e}, {middle:.6e}, {largest:.6e} kg m²: \
+             the largest exceeds the sum of the other two (no body has such an inertia)"
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inertial(mass: f64, diagonal: [f64; 3], ixy: f64) -> urdf_rs::Inertial {
+        let mut inertial = urdf_rs::Inertial::default();
+        inertial.mass.value = mass;
+        inertial.inertia.ixx = diagonal[0];
+        inertial.inertia.iyy = diagonal[1];
+        inertial.inertia.izz = diagonal[2];
+        inertial.inertia.ixy = ixy;
+        inertial
+    }
+
+    #[test]
+    fn physical_inertias_pass() {
+        // A solid cube, and a frame (no mass, no inertia).
+        assert_eq!(check_inertial(&inertial(1.0, [1e-3; 3], 0.0)), Ok(()));
+        assert_eq!(check_inertial(&inertial(0.0, [0.0; 3], 0.0)), Ok(()));
+        // A thin plate: Izz = Ixx + Iyy exactly.
+        assert_eq!(check_inertial(&inertial(2.0, [1.0, 2.0, 3.0], 0.0)), Ok(()));
+    }
+
+    #[test]
+    fn unphysical_inertias_are_refused() {
+        let problem = |i| check_inertial(&i).unwrap_err();
+        assert!(problem(inertial(-1.0, [1.0; 3], 0.0)).contains("mass = -1 kg"));
+        assert!(problem(inertial(f64::NAN, [1.0; 3], 0.0)).contains("mass = NaN"));
+        assert!(problem(inertial(1.0, [1.0, 1.0, 3.0], 0.0)).contains("exceeds the sum"));
+        assert!(problem(inertial(1.0, [1.0, 1.0, -1.0], 0.0)).contains("positive principal"));
+        // Off-diagonal terms count: [[1, 2], [2, 1]] has the eigenvalues 3 and −1.
+        assert!(problem(inertial(1.0, [1.0, 1.0, 1.0], 2.0)).contains("positive principal"));
+        assert!(problem(inertial(0.0, [1.0, 1.0, 1.0], 0.0)).contains("a link of mass 0"));
+    }
+}
