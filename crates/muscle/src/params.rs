@@ -377,6 +377,34 @@ impl<'a> TableReader<'a> {
         }
     }
 
+    /// Checks that `values`, the `field` array of the sub-table `table` of this table, never
+    /// decrease; otherwise a [`ParamError::OutOfRange`] naming the first element that does.
+    pub fn require_non_decreasing(
+        &self,
+        table: &str,
+        field: &str,
+        values: &[f64],
+    ) -> Result<(), ParamError> {
+        match (1..values.len()).find(|&i| values[i] < values[i - 1]) {
+            None => Ok(()),
+            Some(i) => Err(ParamError::OutOfRange {
+                file: self.file.to_path_buf(),
+                table: if self.name.is_empty() {
+                    format!("[{table}]")
+                } else {
+                    format!("[{}.{table}]", self.name)
+                },
+                field: format!("{field}[{i}]"),
+                value: values[i],
+                expected: format!(
+                    "the values allowed after {} at index {} (the curve must not decrease)",
+                    values[i - 1],
+                    i - 1
+                ),
+            }),
+        }
+    }
+
     /// A required sub-table `field` holding a piecewise-linear curve as two arrays,
     /// `x_field` (non-decreasing abscissae; a repeated value is a step) and `y_field`, of the
     /// same length (at least 2); no other keys but an optional `source` string.

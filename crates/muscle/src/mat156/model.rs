@@ -137,8 +137,21 @@ impl MuscleModel for Mat156 {
 
     /// Resets the filter to 0 and evaluates the force at `t_0` (the deck's first cycle, with a
     /// filter step of 0).
+    ///
+    /// The path must be longer than the rigid tendon (a fibre of positive length); a path
+    /// that shortens below it later is reported by [`MuscleModel::out_of_range`].
     fn initialize(&mut self, input: &MuscleInput) -> Result<MuscleOutput, ModelError> {
         validate_input(NAME, input)?;
+        if input.path_length_m <= self.params.rigid_tendon_length_m {
+            return Err(ModelError::InvalidInput {
+                model: NAME,
+                quantity: "path_length_m",
+                value: input.path_length_m,
+                time_s: input.time_s,
+                reason: "the path must be longer than the rigid tendon \
+                         (rigid_tendon_length_m of the parameter file)",
+            });
+        }
         self.filter = ActivationFilter::default();
         self.initialized = true;
         self.evaluate(input, 0.0)

@@ -86,24 +86,38 @@ impl Mat156Params {
                 .number("activation_fall_time_constant_s", Bounds::Positive)?,
         };
         filter.finish()?;
+        if rigid_tendon_length_m >= initial_path_length_m {
+            return Err(t.out_of_range(
+                "rigid_tendon_length_m",
+                rigid_tendon_length_m,
+                format!(
+                    "lengths below initial_path_length_m = {initial_path_length_m} m \
+                     (the fibre is the path minus the rigid tendon)"
+                ),
+            ));
+        }
+        // Force multipliers are never negative; the passive force and the force-velocity
+        // multiplier grow with stretch and strain rate (§A.4).
         let active_force_length = t.linear_curve(
             "active_force_length",
             "stretch_ratio",
             "multiplier",
-            Bounds::Finite,
+            Bounds::NonNegative,
         )?;
         let passive_force_length = t.linear_curve(
             "passive_force_length",
             "stretch_ratio",
             "multiplier",
-            Bounds::Finite,
+            Bounds::NonNegative,
         )?;
+        t.require_non_decreasing("passive_force_length", "multiplier", passive_force_length.y())?;
         let force_velocity = t.linear_curve(
             "force_velocity",
             "normalized_strain_rate",
             "multiplier",
-            Bounds::Finite,
+            Bounds::NonNegative,
         )?;
+        t.require_non_decreasing("force_velocity", "multiplier", force_velocity.y())?;
         t.finish()?;
         Ok(Self {
             source,
