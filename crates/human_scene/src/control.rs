@@ -140,8 +140,9 @@ impl Default for ControlSettings {
 }
 
 impl ControlSettings {
-    /// Checks every value: excitations in [0, 1], times and the gain non-negative, time
-    /// constants positive. Returns the first bad field and value.
+    /// Checks every value: excitations in [0, 1], the reflex latency in
+    /// [0, [`MAX_REFLEX_LATENCY_S`]], the threshold and the gain non-negative, time constants
+    /// positive. Returns the first bad field and value.
     pub fn validate(&self) -> Result<(), (String, f64)> {
         let unit = [
             ("relaxed_excitation", self.relaxed_excitation),
@@ -154,8 +155,10 @@ impl ControlSettings {
                 return Err((name.into(), v));
             }
         }
+        if !(0.0..=MAX_REFLEX_LATENCY_S).contains(&self.reflex_latency_s) {
+            return Err(("reflex_latency_s".into(), self.reflex_latency_s));
+        }
         let non_negative = [
-            ("reflex_latency_s", self.reflex_latency_s),
             ("reflex_threshold_lo_per_s", self.reflex_threshold_lo_per_s),
             ("reflex_gain_per_lo_per_s", self.reflex_gain_per_lo_per_s),
         ];
@@ -205,6 +208,10 @@ pub struct Controller {
     reflex_onset_s: Option<f64>,
     neck_reflex_onset_s: Option<f64>,
 }
+
+/// The longest reflex latency a [`ControlSettings`] takes, s: human stretch reflexes answer
+/// in 20-100 ms, and the controller keeps one sample per rigid step of the delay.
+pub const MAX_REFLEX_LATENCY_S: f64 = 1.0;
 
 /// Excitation above the baseline that counts as reflex onset.
 pub const REFLEX_ONSET_EXCITATION: f64 = 0.01;

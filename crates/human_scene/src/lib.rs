@@ -47,7 +47,7 @@ pub mod run;
 pub mod scene_file;
 pub mod sled;
 
-pub use control::{ControlMode, ControlSettings};
+pub use control::{ControlMode, ControlSettings, MAX_REFLEX_LATENCY_S};
 pub use error::HumanSceneError;
 pub use run::{HumanRun, RunResult, RunSpec};
 pub use scene_file::HumanSceneFile;

@@ -29,6 +29,7 @@
 pub mod human;
 pub mod input;
 pub mod moment_arms;
+pub mod options;
 pub mod run;
 pub mod scene;
 pub mod simulate;

@@ -51,11 +51,19 @@ enum Command {
             default_value = "sled_2g5,sled_5g,fall_sideways,fall_backward"
         )]
         scenes: Vec<String>,
-        /// Reflex latency, s.
-        #[arg(long, default_value_t = human_scene::ControlSettings::default().reflex_latency_s)]
+        /// Reflex latency, s (at most 1 s: human stretch reflexes take 20-100 ms).
+        #[arg(
+            long,
+            default_value_t = human_scene::ControlSettings::default().reflex_latency_s,
+            value_parser = musclebench::options::number_within(0.0, human_scene::MAX_REFLEX_LATENCY_S)
+        )]
         reflex_latency_s: f64,
         /// Reflex threshold, optimal fibre lengths per second.
-        #[arg(long, default_value_t = human_scene::ControlSettings::default().reflex_threshold_lo_per_s)]
+        #[arg(
+            long,
+            default_value_t = human_scene::ControlSettings::default().reflex_threshold_lo_per_s,
+            value_parser = musclebench::options::non_negative()
+        )]
         reflex_threshold: f64,
         /// Use the modes' uniform levels as they are, without adjusting them per muscle to
         /// hold the initial posture (the head then sinks under its weight).
@@ -101,8 +109,8 @@ enum Command {
         #[arg(long)]
         smoke: bool,
         /// Coherence-squared threshold of the impedance band (the published scripts: 0.5; the
-        /// paper's text: 0.67).
-        #[arg(long, default_value_t = 0.5)]
+        /// paper's text: 0.67); a squared coherence lies in [0, 1].
+        #[arg(long, default_value_t = 0.5, value_parser = musclebench::options::number_within(0.0, 1.0))]
         coherence_threshold: f64,
         /// No progress bar.
         #[arg(long)]
@@ -122,11 +130,11 @@ enum Command {
         /// Output CSV: time, inputs, activation, force and the model's states.
         #[arg(long)]
         out: PathBuf,
-        /// Time step in seconds [default: the model's reference step].
-        #[arg(long)]
+        /// Time step in seconds, in [1e-9, 0.1] [default: the model's reference step].
+        #[arg(long, value_parser = musclebench::options::number_within(1e-9, 0.1))]
         dt: Option<f64>,
         /// Write every N-th step [default: round(0.001 s / dt), i.e. 1 kHz].
-        #[arg(long)]
+        #[arg(long, value_parser = musclebench::options::count_within(1, usize::MAX))]
         every: Option<usize>,
         /// Resample the control column at N evenly spaced times first, as LS-DYNA does with
         /// the curves a material reads (the benchmark decks: 100) [default: off].
@@ -147,14 +155,14 @@ enum Command {
         /// The coordinate: a hinge's name, or `<ball joint>.z`, `.x` or `.y`.
         #[arg(long)]
         coordinate: String,
-        /// First value of the coordinate, rad.
-        #[arg(long, allow_hyphen_values = true)]
+        /// First value of the coordinate, rad (within ±2π).
+        #[arg(long, allow_hyphen_values = true, value_parser = musclebench::options::number_within(-std::f64::consts::TAU, std::f64::consts::TAU))]
         from: f64,
-        /// Last value of the coordinate, rad.
-        #[arg(long, allow_hyphen_values = true)]
+        /// Last value of the coordinate, rad (within ±2π).
+        #[arg(long, allow_hyphen_values = true, value_parser = musclebench::options::number_within(-std::f64::consts::TAU, std::f64::consts::TAU))]
         to: f64,
-        /// Number of evenly spaced values.
-        #[arg(long, default_value_t = 50)]
+        /// Number of evenly spaced values, 2 to 100000.
+        #[arg(long, default_value_t = 50, value_parser = musclebench::options::count_within(2, 100_000))]
         steps: usize,
         /// Every other coordinate at 0 instead of at the scene's initial pose.
         #[arg(long)]
@@ -218,7 +226,28 @@ enum Init {
     Intended,
 }
 
+/// The exit code of an internal error (a panic): `EX_SOFTWARE` of BSD's sysexits.
+const EXIT_INTERNAL_ERROR: i32 = 70;
+
 fn main() -> ExitCode {
+    // A panic is a bug whatever the input: one line asking for a report, and exit code 70
+    // (the default hook's backtrace hint and exit code 101 would read as a normal failure).
+    std::panic::set_hook(Box::new(|info| {
+        let location = info
+            .location()
+            .map_or_else(String::new, |l| format!(" at {}:{}", l.file(), l.line()));
+        let message = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|m| m.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        eprintln!(
+            "musclebench: internal error{location}: {message} (this is a bug: please report it \
+             with the command line that caused it)"
+        );
+        std::process::exit(EXIT_INTERNAL_ERROR);
+    }));
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

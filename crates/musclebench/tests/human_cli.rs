@@ -134,3 +134,29 @@ fn umat43_reflex_runs_vexat_with_its_own_reflex_and_no_other_model() {
             .exists()
     );
 }
+
+#[test]
+fn options_outside_their_meaning_are_refused_before_any_work() {
+    for (args, expected) in [
+        (
+            vec!["human", "--out", "/nonexistent/never", "--reflex-latency-s=1e9"],
+            "1000000000 is outside [0, 1]",
+        ),
+        (
+            vec!["human", "--out", "/nonexistent/never", "--reflex-latency-s=-0.01"],
+            "-0.01 is outside [0, 1]",
+        ),
+        (
+            vec!["human", "--out", "/nonexistent/never", "--reflex-threshold=nan"],
+            "NaN is not a finite number >= 0",
+        ),
+        (
+            vec!["run", "impedance", "--out", "/nonexistent/never", "--coherence-threshold", "5"],
+            "5 is outside [0, 1]",
+        ),
+    ] {
+        let (ok, _, stderr) = support::musclebench(&args);
+        assert!(!ok, "{args:?} accepted");
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+    }
+}

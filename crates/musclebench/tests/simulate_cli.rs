@@ -24,6 +24,12 @@ fn simulate(args: &[&str]) -> Run {
         .args(args)
         .output()
         .expect("the binary runs");
+    assert_ne!(
+        output.status.code(),
+        Some(70),
+        "musclebench simulate {args:?} panicked: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     Run {
         success: output.status.success(),
         stdout: String::from_utf8_lossy(&output.stdout).into_owned(),

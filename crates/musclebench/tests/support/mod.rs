@@ -8,6 +8,12 @@ pub fn musclebench(args: &[&str]) -> (bool, String, String) {
         .args(args)
         .output()
         .expect("the binary runs");
+    assert_ne!(
+        output.status.code(),
+        Some(70),
+        "musclebench {args:?} panicked: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     (
         output.status.success(),
         String::from_utf8_lossy(&output.stdout).into_owned(),
