@@ -213,7 +213,13 @@ impl PointTable {
     /// The component at `coordinate_rad`, interpolated linearly, constant beyond the ends
     /// ([`muscle::curves::interpolate`] with [`Beyond::Hold`]).
     pub fn evaluate(&self, coordinate_rad: f64) -> f64 {
-        interpolate(&self.coordinate_rad, &self.position_m, coordinate_rad, Beyond::Hold).0
+        interpolate(
+            &self.coordinate_rad,
+            &self.position_m,
+            coordinate_rad,
+            Beyond::Hold,
+        )
+        .0
     }
 }
 

@@ -316,7 +316,13 @@ impl CoordinateTable {
     /// The position component at `coordinate_rad`, interpolated linearly and held constant
     /// beyond the ends of the table ([`muscle::curves::interpolate`] with [`Beyond::Hold`]).
     pub fn evaluate(&self, coordinate_rad: f64) -> f64 {
-        interpolate(&self.coordinate_rad, &self.position_m, coordinate_rad, Beyond::Hold).0
+        interpolate(
+            &self.coordinate_rad,
+            &self.position_m,
+            coordinate_rad,
+            Beyond::Hold,
+        )
+        .0
     }
 }
 

@@ -2,7 +2,7 @@
 //! value outside its meaning is refused before any work starts, with the option, the value and
 //! the range in the message.
 
-use clap::builder::TypedValueParser;
+use clap::builder::{StringValueParser, TypedValueParser};
 
 /// A parser of finite numbers within `[min, max]`.
 ///
@@ -18,7 +18,8 @@ use clap::builder::TypedValueParser;
 /// assert!(error.to_string().contains("5 is outside [0, 1]"));
 /// ```
 pub fn number_within(min: f64, max: f64) -> impl TypedValueParser<Value = f64> {
-    clap::value_parser!(f64).try_map(move |value: f64| {
+    StringValueParser::new().try_map(move |text: String| {
+        let value = number(&text)?;
         if value.is_finite() && (min..=max).contains(&value) {
             Ok(value)
         } else {
@@ -29,7 +30,8 @@ pub fn number_within(min: f64, max: f64) -> impl TypedValueParser<Value = f64> {
 
 /// A parser of finite numbers `>= 0`.
 pub fn non_negative() -> impl TypedValueParser<Value = f64> {
-    clap::value_parser!(f64).try_map(|value: f64| {
+    StringValueParser::new().try_map(|text: String| {
+        let value = number(&text)?;
         if value.is_finite() && value >= 0.0 {
             Ok(value)
         } else {
@@ -40,11 +42,22 @@ pub fn non_negative() -> impl TypedValueParser<Value = f64> {
 
 /// A parser of whole numbers within `[min, max]`.
 pub fn count_within(min: usize, max: usize) -> impl TypedValueParser<Value = usize> {
-    clap::value_parser!(usize).try_map(move |value: usize| {
+    StringValueParser::new().try_map(move |text: String| {
+        let value: usize = text
+            .trim()
+            .parse()
+            .map_err(|_| format!("`{text}` is not a whole number >= 0"))?;
         if (min..=max).contains(&value) {
             Ok(value)
         } else {
             Err(format!("{value} is outside [{min}, {max}]"))
         }
     })
+}
+
+/// `text` as a number, or the message saying it is not one.
+fn number(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))
 }

@@ -139,19 +139,41 @@ fn umat43_reflex_runs_vexat_with_its_own_reflex_and_no_other_model() {
 fn options_outside_their_meaning_are_refused_before_any_work() {
     for (args, expected) in [
         (
-            vec!["human", "--out", "/nonexistent/never", "--reflex-latency-s=1e9"],
+            vec![
+                "human",
+                "--out",
+                "/nonexistent/never",
+                "--reflex-latency-s=1e9",
+            ],
             "1000000000 is outside [0, 1]",
         ),
         (
-            vec!["human", "--out", "/nonexistent/never", "--reflex-latency-s=-0.01"],
+            vec![
+                "human",
+                "--out",
+                "/nonexistent/never",
+                "--reflex-latency-s=-0.01",
+            ],
             "-0.01 is outside [0, 1]",
         ),
         (
-            vec!["human", "--out", "/nonexistent/never", "--reflex-threshold=nan"],
+            vec![
+                "human",
+                "--out",
+                "/nonexistent/never",
+                "--reflex-threshold=nan",
+            ],
             "NaN is not a finite number >= 0",
         ),
         (
-            vec!["run", "impedance", "--out", "/nonexistent/never", "--coherence-threshold", "5"],
+            vec![
+                "run",
+                "impedance",
+                "--out",
+                "/nonexistent/never",
+                "--coherence-threshold",
+                "5",
+            ],
             "5 is outside [0, 1]",
         ),
     ] {

@@ -1,8 +1,8 @@
 //! A URDF that `rapier3d-urdf` would panic on, or build into bodies no physics can move, is
 //! refused by `Skeleton::load` with the file, the element and the rule.
 
-use rapier3d::prelude::*;
 use rapier_actuator::skeleton::{JointModel, Skeleton, SkeletonError};
+use rapier3d::prelude::*;
 
 const CUBE: &str = r#"<inertial><mass value="1.0"/>
       <inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>"#;
@@ -69,7 +69,10 @@ fn a_joint_to_a_missing_link_is_refused_not_a_panic() {
     // rapier3d-urdf 0.36 panics here (`no entry found for key`).
     let message = refused(&urdf(&[("a", CUBE)], &[("ab", "ghost", "a")]));
     assert!(message.contains("body.urdf: joint `ab`"), "{message}");
-    assert!(message.contains("parent link `ghost` is not a link"), "{message}");
+    assert!(
+        message.contains("parent link `ghost` is not a link"),
+        "{message}"
+    );
     let message = refused(&urdf(&[("a", CUBE)], &[("ab", "a", "ghost")]));
     assert!(message.contains("child link `ghost`"), "{message}");
 }
@@ -77,19 +80,31 @@ fn a_joint_to_a_missing_link_is_refused_not_a_panic() {
 #[test]
 fn graph_rules() {
     let message = refused(&urdf(&[("a", CUBE), ("a", CUBE)], &[]));
-    assert!(message.contains("link `a`: the name is used by two links"), "{message}");
+    assert!(
+        message.contains("link `a`: the name is used by two links"),
+        "{message}"
+    );
     let message = refused(&urdf(
         &[("a", CUBE), ("b", CUBE), ("c", CUBE)],
         &[("j", "a", "b"), ("j", "a", "c")],
     ));
-    assert!(message.contains("joint `j`: the name is used by two joints"), "{message}");
+    assert!(
+        message.contains("joint `j`: the name is used by two joints"),
+        "{message}"
+    );
     let message = refused(&urdf(
         &[("a", CUBE), ("b", CUBE), ("c", CUBE)],
         &[("ab", "a", "b"), ("cb", "c", "b")],
     ));
-    assert!(message.contains("already the child of joint `ab`"), "{message}");
+    assert!(
+        message.contains("already the child of joint `ab`"),
+        "{message}"
+    );
     let message = refused(&urdf(&[("a", CUBE)], &[("aa", "a", "a")]));
-    assert!(message.contains("both its parent and its child"), "{message}");
+    assert!(
+        message.contains("both its parent and its child"),
+        "{message}"
+    );
     let message = refused(&urdf(
         &[("a", CUBE), ("b", CUBE)],
         &[("ab", "a", "b"), ("ba", "b", "a")],
@@ -106,14 +121,20 @@ fn masses_and_inertias_must_be_physical() {
         )
     };
     let message = refused(&urdf(&[("a", &with("-2", "1"))], &[]));
-    assert!(message.contains("link `a` <inertial>: mass = -2 kg"), "{message}");
+    assert!(
+        message.contains("link `a` <inertial>: mass = -2 kg"),
+        "{message}"
+    );
     let message = refused(&urdf(&[("a", &with("NaN", "1"))], &[]));
     assert!(message.contains("mass = NaN kg"), "{message}");
     let message = refused(&urdf(&[("a", &with("1", "inf"))], &[]));
     assert!(message.contains("must be finite"), "{message}");
     // Principal moments 1, 1, 2.5: 2.5 > 1 + 1.
     let message = refused(&urdf(&[("a", &with("1", "2.5"))], &[]));
-    assert!(message.contains("exceeds the sum of the other two"), "{message}");
+    assert!(
+        message.contains("exceeds the sum of the other two"),
+        "{message}"
+    );
     let message = refused(&urdf(&[("a", &with("1", "0"))], &[]));
     assert!(message.contains("positive principal moments"), "{message}");
     // 1, 1, 2 is a thin disc about its axis: allowed.

@@ -104,7 +104,11 @@ mod tests {
     fn short_tables_do_not_panic() {
         assert_eq!(interpolate(&[1.0], &[4.0], 9.0, Beyond::Extend), (4.0, 0.0));
         assert!(interpolate(&[], &[], 0.0, Beyond::Hold).0.is_nan());
-        assert!(interpolate(&[0.0, 1.0], &[0.0, 1.0], f64::NAN, Beyond::Hold).0.is_nan());
+        assert!(
+            interpolate(&[0.0, 1.0], &[0.0, 1.0], f64::NAN, Beyond::Hold)
+                .0
+                .is_nan()
+        );
         // All abscissae equal: no segment has a slope.
         assert_eq!(
             interpolate(&[1.0, 1.0], &[2.0, 3.0], 5.0, Beyond::Extend),

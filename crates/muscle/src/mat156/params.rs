@@ -110,7 +110,11 @@ impl Mat156Params {
             "multiplier",
             Bounds::NonNegative,
         )?;
-        t.require_non_decreasing("passive_force_length", "multiplier", passive_force_length.y())?;
+        t.require_non_decreasing(
+            "passive_force_length",
+            "multiplier",
+            passive_force_length.y(),
+        )?;
         let force_velocity = t.linear_curve(
             "force_velocity",
             "normalized_strain_rate",

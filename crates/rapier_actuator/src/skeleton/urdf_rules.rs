@@ -46,7 +46,10 @@ pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonE
     for joint in &robot.joints {
         let element = || format!("joint `{}`", joint.name);
         if joint_names.insert(joint.name.as_str(), ()).is_some() {
-            return Err(invalid(element(), "the name is used by two joints".to_string()));
+            return Err(invalid(
+                element(),
+                "the name is used by two joints".to_string(),
+            ));
         }
         for (role, link) in [("parent", &joint.parent.link), ("child", &joint.child.link)] {
             if !links.contains_key(link.as_str()) {
@@ -59,7 +62,10 @@ pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonE
         if joint.parent.link == joint.child.link {
             return Err(invalid(
                 element(),
-                format!("link `{}` is both its parent and its child", joint.child.link),
+                format!(
+                    "link `{}` is both its parent and its child",
+                    joint.child.link
+                ),
             ));
         }
         if let Some((other, _)) = parent_of.insert(
