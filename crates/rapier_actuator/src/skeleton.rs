@@ -114,9 +114,9 @@ pub enum SkeletonError {
     Urdf {
         /// The file.
         file: PathBuf,
-        /// The parser's error.
+        /// The parser's error (boxed: it is large).
         #[source]
-        source: urdf_rs::UrdfError,
+        source: Box<urdf_rs::UrdfError>,
     },
     /// The URDF parses but breaks a rule of [`Skeleton::load`] (link graph, masses, inertias).
     #[error("{file}: {element}: {problem}")]
@@ -167,7 +167,7 @@ impl Skeleton {
         })?;
         let raw = urdf_rs::read_from_string(&text).map_err(|source| SkeletonError::Urdf {
             file: urdf.to_path_buf(),
-            source,
+            source: Box::new(source),
         })?;
         urdf_rules::check(&raw, urdf)?;
         let mesh_dir = urdf.parent().unwrap_or(Path::new("."));
