@@ -22,12 +22,14 @@ pub enum ParamError {
         source: std::io::Error,
     },
     /// The file is not valid TOML.
-    #[error("{file}: not valid TOML: {message}")]
+    #[error("{file}: not valid TOML: {}", crate::params::one_line(&source.to_string()))]
     Syntax {
         /// The file.
         file: PathBuf,
-        /// The parser's message (with line and column).
-        message: String,
+        /// The parser's error (with line and column; its message spans several lines, the
+        /// variant's is one line).
+        #[source]
+        source: Box<toml::de::Error>,
     },
     /// The file has no table for the requested model.
     #[error("{file}: has no [{model}] table, so it holds no {model} parameters")]
@@ -119,6 +121,19 @@ pub enum ParamError {
         previous: f64,
         /// The decreasing element.
         value: f64,
+    },
+    /// A curve's control points that do not make a valid Bézier curve.
+    #[error("{file}: {table} `{field}` is not a valid Bézier curve: {source}")]
+    Bezier {
+        /// The file.
+        file: PathBuf,
+        /// The table.
+        table: String,
+        /// The control-point field.
+        field: String,
+        /// Why the curve is invalid.
+        #[source]
+        source: crate::curves::BezierCurveError,
     },
     /// Arrays that must have the same number of elements do not, or an array is too short.
     #[error("{file}: {table} `{field}` has {found} elements, expected {expected}")]

@@ -22,7 +22,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::curves::{LinearCurve, LinearCurveError};
+use crate::curves::{BezierCurveError, LinearCurve, LinearCurveError};
 use crate::error::ParamError;
 use crate::registry::Registry;
 
@@ -49,7 +49,7 @@ pub fn parse_toml(text: &str, path: &Path) -> Result<toml::Table, ParamError> {
     text.parse()
         .map_err(|e: toml::de::Error| ParamError::Syntax {
             file: path.to_path_buf(),
-            message: one_line(&e.to_string()),
+            source: Box::new(e),
         })
 }
 
@@ -437,6 +437,16 @@ impl<'a> TableReader<'a> {
         }
     }
 
+    /// A [`ParamError::Bezier`] for the control-point field `field` of this table.
+    pub fn bezier_error(&self, field: &str, source: BezierCurveError) -> ParamError {
+        ParamError::Bezier {
+            file: self.file.to_path_buf(),
+            table: self.label(),
+            field: field.to_string(),
+            source,
+        }
+    }
+
     /// Rejects any key of the table that was not read.
     pub fn finish(&self) -> Result<(), ParamError> {
         let expected = self.used.clone();
@@ -465,8 +475,9 @@ fn as_number(value: &toml::Value) -> Option<f64> {
     }
 }
 
-/// Collapses a multi-line message (TOML errors quote the offending line) to one line.
-fn one_line(message: &str) -> String {
+/// Collapses a multi-line message (TOML errors quote the offending line) to one line: its
+/// lines trimmed and joined by spaces, without blank lines and TOML's `|` gutter lines.
+pub fn one_line(message: &str) -> String {
     message
         .lines()
         .map(str::trim)
@@ -596,5 +607,24 @@ mod tests {
         let err = file("description = \n").unwrap_err().to_string();
         assert!(err.starts_with("test.toml: not valid TOML: "), "{err}");
         assert!(!err.contains('\n'), "{err}");
+    }
+
+    #[test]
+    fn errors_keep_their_source() {
+        use std::error::Error;
+        let err = file("description = \n").unwrap_err();
+        let source = err.source().expect("a syntax error has a source");
+        let toml = source
+            .downcast_ref::<toml::de::Error>()
+            .expect("the parser's error");
+        assert!(err.to_string().ends_with(&one_line(&toml.to_string())));
+        let err = ParameterFile::load("/nonexistent/test.toml").unwrap_err();
+        let io = err
+            .source()
+            .and_then(|s| s.downcast_ref::<std::io::Error>());
+        assert_eq!(
+            io.map(std::io::Error::kind),
+            Some(std::io::ErrorKind::NotFound)
+        );
     }
 }

@@ -274,8 +274,8 @@ fn read_segments(
             ));
         }
     }
-    let curve = BezierCurve::new(segments, end_values, end_slopes)
-        .map_err(|e| table.out_of_range(X, x[0], format!("a valid Bézier curve ({e})")))?;
+    let curve =
+        BezierCurve::new(segments, end_values, end_slopes).map_err(|e| table.bezier_error(X, e))?;
     for (i, (&stated, actual)) in domain.iter().zip(curve.domain()).enumerate() {
         if stated != actual {
             return Err(table.out_of_range(
