@@ -97,13 +97,26 @@ pub fn compose(a: &PoseF64, b: &PoseF64) -> PoseF64 {
 #[derive(Debug, thiserror::Error)]
 pub enum SkeletonError {
     /// The URDF file cannot be read or parsed.
-    #[error("{file}: not a valid URDF: {message}")]
+    #[error("{file}: not a valid URDF: {}", chain(source.as_ref()))]
     Urdf {
         /// The file.
         file: PathBuf,
-        /// The loader's message.
-        message: String,
+        /// The loader's error (the URDF loader reports its causes as a chain of untyped
+        /// errors, so this one is boxed).
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
+}
+
+/// `error` and its sources, each on one line, joined by `: `.
+fn chain(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut parts = Vec::new();
+    let mut next = Some(error);
+    while let Some(e) = next {
+        parts.push(e.to_string().replace('\n', " "));
+        next = e.source();
+    }
+    parts.join(": ")
 }
 
 /// A skeleton loaded from URDF into Rapier sets.
@@ -134,7 +147,7 @@ impl Skeleton {
         let (robot, raw) =
             UrdfRobot::from_file(urdf, options, None).map_err(|e| SkeletonError::Urdf {
                 file: urdf.to_path_buf(),
-                message: format!("{e:#}").replace('\n', " "),
+                source: e.into(),
             })?;
         let link_indices: Vec<usize> = robot.links.iter().map(|l| l.urdf_link_index).collect();
         let handles = match joint_model {
