@@ -9,14 +9,36 @@ use serde::{Deserialize, Serialize};
 
 use crate::sheet::{Joint, Sheet};
 
-/// Why a joint-range file could not be read.
+/// Why a joint-range file could not be read or written.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}: not a joint-range file: {message}")]
-pub struct JointSetError {
-    /// The file (or a label for text).
-    pub file: String,
-    /// What is wrong, with the line where the parser gives one.
-    pub message: String,
+pub enum JointSetError {
+    /// The TOML text does not describe a joint set.
+    #[error(
+        "{file}: not a joint-range file: {}",
+        crate::muscle_set::one_line(source)
+    )]
+    Toml {
+        /// The file (or a label for text).
+        file: String,
+        /// The parser's error, with the line.
+        #[source]
+        source: Box<toml::de::Error>,
+    },
+    /// The file's `format` is not [`JOINT_SET_FORMAT`].
+    #[error("{file}: not a joint-range file: format is `{found}`, expected `{JOINT_SET_FORMAT}`")]
+    Format {
+        /// The file (or a label for text).
+        file: String,
+        /// The `format` found.
+        found: String,
+    },
+    /// The set cannot be written as TOML.
+    #[error("cannot write the joint ranges as TOML: {source}")]
+    Serialize {
+        /// The serializer's error.
+        #[source]
+        source: toml::ser::Error,
+    },
 }
 
 /// The value of the `format` key of a joint-range file.
@@ -120,27 +142,22 @@ impl JointSet {
 
     /// Parses joint-range TOML; `file` names the source in error messages.
     pub fn from_toml_str(text: &str, file: &str) -> Result<JointSet, JointSetError> {
-        let error = |message: String| JointSetError {
+        let set: JointSet = toml::from_str(text).map_err(|e| JointSetError::Toml {
             file: file.to_string(),
-            message,
-        };
-        let set: JointSet =
-            toml::from_str(text).map_err(|e| error(e.to_string().replace('\n', " ")))?;
+            source: Box::new(e),
+        })?;
         if set.format != JOINT_SET_FORMAT {
-            return Err(error(format!(
-                "format is `{}`, expected `{JOINT_SET_FORMAT}`",
-                set.format
-            )));
+            return Err(JointSetError::Format {
+                file: file.to_string(),
+                found: set.format,
+            });
         }
         Ok(set)
     }
 
     /// The TOML text of the set (without the header comment).
     pub fn to_toml_string(&self) -> Result<String, JointSetError> {
-        toml::to_string(self).map_err(|e| JointSetError {
-            file: String::from("(writing)"),
-            message: e.to_string(),
-        })
+        toml::to_string(self).map_err(|source| JointSetError::Serialize { source })
     }
 
     /// The joint called `name`.

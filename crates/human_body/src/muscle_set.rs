@@ -21,19 +21,41 @@ pub enum MuscleSetError {
         coordinate: String,
     },
     /// The set cannot be written as TOML.
-    #[error("cannot write the muscle set as TOML: {message}")]
+    #[error("cannot write the muscle set as TOML: {source}")]
     Serialize {
-        /// The serializer's message.
-        message: String,
+        /// The serializer's error.
+        #[source]
+        source: toml::ser::Error,
     },
     /// The TOML text does not describe a muscle set.
-    #[error("{file}: not a muscle set: {message}")]
+    #[error("{file}: not a muscle set: {}", one_line(source))]
     Toml {
         /// The file (or a label for text).
         file: String,
-        /// The parser's message, with the line.
-        message: String,
+        /// The parser's error, with the line.
+        #[source]
+        source: Box<toml::de::Error>,
     },
+    /// The file's `format` is not [`MUSCLE_SET_FORMAT`].
+    #[error("{file}: not a muscle set: format is `{found}`, expected `{MUSCLE_SET_FORMAT}`")]
+    Format {
+        /// The file (or a label for text).
+        file: String,
+        /// The `format` found.
+        found: String,
+    },
+}
+
+/// The TOML parser's message on one line (it quotes the offending line over several):
+/// the lines trimmed and joined by spaces, without the gutter lines.
+pub(crate) fn one_line(error: &toml::de::Error) -> String {
+    error
+        .to_string()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && *l != "|")
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The maximum contraction velocity the sheet's README gives for all sources (optimal fibre
@@ -339,12 +361,12 @@ impl MuscleSet {
     pub fn from_toml_str(text: &str, file: &str) -> Result<MuscleSet, MuscleSetError> {
         let set: MuscleSet = toml::from_str(text).map_err(|e| MuscleSetError::Toml {
             file: file.to_string(),
-            message: e.to_string().replace('\n', " "),
+            source: Box::new(e),
         })?;
         if set.format != MUSCLE_SET_FORMAT {
-            return Err(MuscleSetError::Toml {
+            return Err(MuscleSetError::Format {
                 file: file.to_string(),
-                message: format!("format is `{}`, expected `{MUSCLE_SET_FORMAT}`", set.format),
+                found: set.format,
             });
         }
         Ok(set)
@@ -352,9 +374,7 @@ impl MuscleSet {
 
     /// The TOML text of the set (without the header comment).
     pub fn to_toml_string(&self) -> Result<String, MuscleSetError> {
-        toml::to_string(self).map_err(|e| MuscleSetError::Serialize {
-            message: e.to_string(),
-        })
+        toml::to_string(self).map_err(|source| MuscleSetError::Serialize { source })
     }
 
     /// The muscle called `name`.

@@ -293,8 +293,13 @@ impl Reader<'_> {
     /// A curve: at least two `[x, y]` pairs with non-decreasing `x`.
     fn points(&self, path: &str) -> Result<Vec<[f64; 2]>, SheetError> {
         let value = self.value(path)?;
-        let points: Vec<[f64; 2]> = serde_json::from_value(value.clone())
-            .map_err(|e| self.error(path, format!("expected [x, y] pairs of numbers: {e}")))?;
+        let points: Vec<[f64; 2]> =
+            serde_json::from_value(value.clone()).map_err(|source| SheetError::Shape {
+                file: self.file.to_path_buf(),
+                path: path.to_string(),
+                expected: Some("[x, y] pairs of numbers"),
+                source,
+            })?;
         if points.len() < 2 {
             return Err(self.error(path, format!("{} points, need at least 2", points.len())));
         }

@@ -33,6 +33,22 @@ pub enum SheetError {
         /// The parser's error (with line and column).
         source: serde_json::Error,
     },
+    /// A part of the file that does not have the shape the generator reads.
+    #[error(
+        "{file}: {path}: {}{source}",
+        expected.map_or_else(String::new, |e| format!("expected {e}: "))
+    )]
+    Shape {
+        /// The file.
+        file: PathBuf,
+        /// The JSON path of the part.
+        path: String,
+        /// What the part should be, where the deserializer's message does not say it well.
+        expected: Option<&'static str>,
+        /// The deserializer's error.
+        #[source]
+        source: serde_json::Error,
+    },
     /// A field is missing, has the wrong type, or holds a value the generator cannot use.
     #[error("{file}: {path}: {message}")]
     Field {
@@ -563,7 +579,12 @@ impl Reader<'_> {
     }
 
     fn typed<T: DeserializeOwned>(&self, value: &Value, path: &str) -> Result<T, SheetError> {
-        T::deserialize(value).map_err(|e| self.error(path, e))
+        T::deserialize(value).map_err(|source| SheetError::Shape {
+            file: self.file.to_path_buf(),
+            path: path.to_string(),
+            expected: None,
+            source,
+        })
     }
 
     fn range(&self, range: [f64; 2], path: &str) -> Result<[f64; 2], SheetError> {
