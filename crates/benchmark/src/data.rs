@@ -97,20 +97,24 @@ impl CsvTable {
     /// Reads `relative` inside the data directory `dir`.
     pub fn read(dir: &Path, relative: &str) -> Result<Self, BenchmarkError> {
         let file = dir.join(relative);
-        let error = |message: String| BenchmarkError::Data {
+        let opened = std::fs::File::open(&file).map_err(|source| BenchmarkError::Read {
             file: file.clone(),
-            message,
+            source,
+        })?;
+        let error = |source| BenchmarkError::Csv {
+            file: file.clone(),
+            source,
         };
-        let mut reader = csv::Reader::from_path(&file).map_err(|e| error(e.to_string()))?;
+        let mut reader = csv::Reader::from_reader(opened);
         let headers = reader
             .headers()
-            .map_err(|e| error(e.to_string()))?
+            .map_err(error)?
             .iter()
             .map(|h| h.trim().to_string())
             .collect();
         let mut rows = Vec::new();
         for row in reader.records() {
-            let row = row.map_err(|e| error(e.to_string()))?;
+            let row = row.map_err(error)?;
             rows.push(row.iter().map(|c| c.trim().to_string()).collect());
         }
         Ok(Self {
@@ -197,6 +201,23 @@ mod tests {
             }
             other => panic!("expected missing, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn a_missing_file_keeps_the_operating_systems_error_as_its_source() {
+        use std::error::Error;
+        let err = CsvTable::read(Path::new("/no/such/dir"), "table.csv").unwrap_err();
+        assert!(
+            matches!(&err, BenchmarkError::Read { file, .. } if file.ends_with("table.csv")),
+            "{err:?}"
+        );
+        let io = err
+            .source()
+            .and_then(|s| s.downcast_ref::<std::io::Error>());
+        assert_eq!(
+            io.map(std::io::Error::kind),
+            Some(std::io::ErrorKind::NotFound)
+        );
     }
 
     #[test]

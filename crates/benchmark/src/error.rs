@@ -34,6 +34,24 @@ pub enum BenchmarkError {
         /// What is wrong.
         message: String,
     },
+    /// A data file cannot be opened or read.
+    #[error("{file}: cannot read: {source}")]
+    Read {
+        /// The file.
+        file: PathBuf,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A data file is not well-formed CSV.
+    #[error("{file}: not valid CSV: {source}")]
+    Csv {
+        /// The file.
+        file: PathBuf,
+        /// The CSV reader's error.
+        #[source]
+        source: csv::Error,
+    },
     /// An analysis failed.
     #[error("{context}: {message}")]
     Analysis {
@@ -42,12 +60,47 @@ pub enum BenchmarkError {
         /// What went wrong.
         message: String,
     },
+    /// An analysis step (a fit, a comparison) rejected its inputs or did not converge.
+    #[error("{context}: {source}")]
+    AnalysisFailed {
+        /// Which analysis, of which trial or model.
+        context: String,
+        /// The analysis's error.
+        #[source]
+        source: crate::analysis::error::AnalysisError,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start the worker threads: {source}")]
+    Threads {
+        /// The thread pool's error.
+        #[source]
+        source: rayon::ThreadPoolBuildError,
+    },
     /// An output file could not be written.
-    #[error("{file}: cannot write: {message}")]
+    #[error("{file}: cannot write: {source}")]
     Output {
         /// The file.
         file: PathBuf,
-        /// What went wrong.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The summary could not be written as JSON.
+    #[error("{file}: cannot write as JSON: {source}")]
+    Json {
+        /// The file.
+        file: PathBuf,
+        /// The serializer's error.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A trial's observer (e.g. a recording) failed.
+    #[error("{file}: cannot record: {source}")]
+    Observer {
+        /// The file the observer writes.
+        file: PathBuf,
+        /// The observer's error (its type is the observer's own).
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
 }

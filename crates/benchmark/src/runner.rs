@@ -134,12 +134,13 @@ pub fn run_benchmark_observed(
         }
     }
     let summary_file = options.out_dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(|e| {
-        BenchmarkError::Output {
-            file: summary_file.clone(),
-            message: e.to_string(),
-        }
-    })?;
+    let text =
+        serde_json::to_string_pretty(&serde_json::Value::Object(summary)).map_err(|source| {
+            BenchmarkError::Json {
+                file: summary_file.clone(),
+                source,
+            }
+        })?;
     write_file(&summary_file, &text)?;
     let report_file = options.out_dir.join("report.md");
     write_file(&report_file, &report)?;
@@ -203,10 +204,7 @@ fn run_in_parallel(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads.max(1))
         .build()
-        .map_err(|e| BenchmarkError::Trial {
-            trial: "(all)".to_string(),
-            message: format!("cannot start the worker threads: {e}"),
-        })?;
+        .map_err(|source| BenchmarkError::Threads { source })?;
     // In plan order; the first failure stops the others from starting.
     pool.install(|| {
         plan.par_iter()
@@ -225,9 +223,9 @@ fn run_in_parallel(
 
 /// Writes `text` to `file`, creating its directory.
 pub fn write_file(file: &Path, text: &str) -> Result<(), BenchmarkError> {
-    let error = |e: std::io::Error| BenchmarkError::Output {
+    let error = |source| BenchmarkError::Output {
         file: file.to_path_buf(),
-        message: e.to_string(),
+        source,
     };
     if let Some(dir) = file.parent() {
         std::fs::create_dir_all(dir).map_err(error)?;

@@ -295,14 +295,15 @@ fn the_rack_westbury_curves_reproduce_the_published_submaximal_level() {
 fn a_data_directory_without_the_files_is_an_error_naming_the_file() {
     let empty = tempfile::tempdir().unwrap();
     match testing_data::load(empty.path(), 0.048) {
-        Err(BenchmarkError::Data { file, .. }) => {
+        Err(BenchmarkError::Read { file, source }) => {
             assert!(
                 file.ends_with(testing_data::RODE_FILE),
                 "{}",
                 file.display()
-            )
+            );
+            assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
         }
-        other => panic!("expected a data error, got {other:?}"),
+        other => panic!("expected a read error, got {other:?}"),
     }
 }
 

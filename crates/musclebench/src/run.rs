@@ -147,16 +147,16 @@ fn recorder_factory(dir: &Path, record: bool) -> Result<Option<Box<ObserverFacto
         fn sample(&mut self, scene: &Scene) -> Result<(), BenchmarkError> {
             self.inner
                 .record(scene.view())
-                .map_err(|e| BenchmarkError::Output {
+                .map_err(|e| BenchmarkError::Observer {
                     file: self.file.clone(),
-                    message: e.to_string(),
+                    source: Box::new(e),
                 })
         }
         fn finish(self: Box<Self>) -> Result<(), BenchmarkError> {
             let file = self.file.clone();
-            self.inner.finish().map_err(|e| BenchmarkError::Output {
+            self.inner.finish().map_err(|e| BenchmarkError::Observer {
                 file,
-                message: e.to_string(),
+                source: Box::new(e),
             })
         }
     }
@@ -168,13 +168,16 @@ fn recorder_factory(dir: &Path, record: bool) -> Result<Option<Box<ObserverFacto
         move |experiment: &str, spec: &benchmark::trial::TrialSpec, scene: &Scene| {
             let folder = dir.join(experiment).join(spec.model().name());
             let file = folder.join(format!("{}.rrd", spec.id));
-            let error = |message: String| BenchmarkError::Output {
-                file: file.clone(),
-                message,
-            };
-            std::fs::create_dir_all(&folder).map_err(|e| error(e.to_string()))?;
-            let inner =
-                SceneRecorder::to_file(&file, scene.view()).map_err(|e| error(e.to_string()))?;
+            std::fs::create_dir_all(&folder).map_err(|source| BenchmarkError::Output {
+                file: folder.clone(),
+                source,
+            })?;
+            let inner = SceneRecorder::to_file(&file, scene.view()).map_err(|e| {
+                BenchmarkError::Observer {
+                    file: file.clone(),
+                    source: Box::new(e),
+                }
+            })?;
             Ok(Box::new(Recorder {
                 file: file.clone(),
                 inner,

@@ -137,7 +137,10 @@ pub fn fit_model_hill(
         half_velocity_force_ratio: MODEL_HILL_INITIAL_RATIO,
         max_shortening_velocity: MODEL_HILL_INITIAL_VMAX,
     };
-    fit_hill(points, &initial).map_err(|e| analysis_error("force-velocity Hill fit", e.to_string()))
+    fit_hill(points, &initial).map_err(|source| BenchmarkError::AnalysisFailed {
+        context: "force-velocity Hill fit".to_string(),
+        source,
+    })
 }
 
 /// Errors `curve(v) − f` of a model curve, interpolated linearly with extrapolation through
@@ -281,7 +284,10 @@ fn joyce_rack_hill(
         half_velocity_force_ratio: initial.0,
         max_shortening_velocity: initial.1,
     };
-    let fit = fit_hill(&shortening, &guess).map_err(|e| analysis_error(context, e.to_string()))?;
+    let fit = fit_hill(&shortening, &guess).map_err(|source| BenchmarkError::AnalysisFailed {
+        context: context.to_string(),
+        source,
+    })?;
     Ok(fit.curve)
 }
 

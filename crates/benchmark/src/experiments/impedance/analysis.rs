@@ -130,9 +130,9 @@ pub fn analyse_trial(trial: &TrialResult, threshold: f64) -> Result<TrialAnalysi
             trial: spec.id.clone(),
             message: "not an impedance trial id".to_string(),
         })?;
-    let failure = |e: AnalysisError| BenchmarkError::Analysis {
+    let failure = |source| BenchmarkError::AnalysisFailed {
         context: format!("impedance, {} of {}", spec.id, spec.model()),
-        message: e.to_string(),
+        source,
     };
     let nominal_length_m = spec
         .profile
@@ -224,9 +224,9 @@ pub fn fig3_metrics(
     metrics.stiffness_n_per_mm = Some(estimate.spring_damper.stiffness_n_per_mm());
     metrics.damping_n_s_per_mm = Some(estimate.spring_damper.damping_n_s_per_mm());
     if let Some(curves) = experiment {
-        let failure = |what: &str, e: AnalysisError| BenchmarkError::Analysis {
+        let failure = |what: &str, source| BenchmarkError::AnalysisFailed {
             context: format!("impedance, {} {what} RMSE vs Kirsch Fig 3", trial.id),
-            message: e.to_string(),
+            source,
         };
         let gain = &curves.gain_n_per_mm;
         let phase = &curves.phase_deg;
@@ -273,9 +273,9 @@ pub fn series_metrics(series: &[TrialAnalysis]) -> Result<SeriesMetrics, Benchma
     let forces: Vec<f64> = fitted.iter().map(|f| f.0).collect();
     let stiffness: Vec<f64> = fitted.iter().map(|f| f.1).collect();
     let damping: Vec<f64> = fitted.iter().map(|f| f.2).collect();
-    let failure = |e: AnalysisError| BenchmarkError::Analysis {
+    let failure = |source| BenchmarkError::AnalysisFailed {
         context: "impedance, stiffness/damping RMSE vs the Kirsch Fig 12 lines".to_string(),
-        message: e.to_string(),
+        source,
     };
     let vafs = fitted.iter().map(|f| f.3);
     Ok(SeriesMetrics {
