@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 use crate::error::HumanSceneError;
-use crate::run::{HumanRun, RunObserver, RunResult, RunSpec};
+use crate::run::{HumanRun, ObserverError, RunObserver, RunResult, RunSpec};
 use crate::scene_file::HumanSceneFile;
 
 /// One planned run.
@@ -32,7 +32,7 @@ pub fn run_all(
 
 /// Makes the observer of a planned run (e.g. its recorder), or says why it cannot.
 pub type ObserverFactory =
-    dyn Fn(&PlannedRun, &HumanRun) -> Result<Box<dyn RunObserver>, String> + Sync;
+    dyn Fn(&PlannedRun, &HumanRun) -> Result<Box<dyn RunObserver>, ObserverError> + Sync;
 
 /// [`run_all`] with an observer for every run made by `observers`.
 pub fn run_all_observed(
@@ -49,9 +49,9 @@ pub fn run_all_observed(
                 None => run.run_to_end(),
                 Some(make) => match make(planned, &run) {
                     Ok(observer) => run.run_to_end_observed(observer),
-                    Err(message) => Err(HumanSceneError::Io {
+                    Err(source) => Err(HumanSceneError::Observer {
                         file: planned.scene.clone(),
-                        message: format!("observer: {message}"),
+                        source,
                     }),
                 },
             });
@@ -63,14 +63,16 @@ pub fn run_all_observed(
         .build()
     {
         Ok(pool) => pool.install(|| plan.par_iter().map(run).collect()),
-        Err(e) => plan
-            .iter()
-            .map(|planned| {
-                Err(HumanSceneError::Io {
-                    file: planned.scene.clone(),
-                    message: format!("cannot start the worker threads: {e}"),
+        Err(e) => {
+            let source = std::sync::Arc::new(e);
+            plan.iter()
+                .map(|planned| {
+                    Err(HumanSceneError::Threads {
+                        file: planned.scene.clone(),
+                        source: source.clone(),
+                    })
                 })
-            })
-            .collect(),
+                .collect()
+        }
     }
 }

@@ -160,18 +160,11 @@ impl Body {
         for (_, handle) in skeleton.links() {
             world.bodies[*handle].recompute_mass_properties_from_colliders(&world.colliders);
         }
-        let text = std::fs::read_to_string(joints_toml).map_err(|e| HumanSceneError::Io {
+        let text = std::fs::read_to_string(joints_toml).map_err(|source| HumanSceneError::Io {
             file: joints_toml.to_path_buf(),
-            message: e.to_string(),
+            source,
         })?;
-        let set =
-            JointSet::from_toml_str(&text, &joints_toml.display().to_string()).map_err(|e| {
-                HumanSceneError::Field {
-                    file: joints_toml.to_path_buf(),
-                    field: String::new(),
-                    message: e.to_string(),
-                }
-            })?;
+        let set = JointSet::from_toml_str(&text, &joints_toml.display().to_string())?;
         let body_error = |message: String| HumanSceneError::Body {
             file: joints_toml.to_path_buf(),
             message,

@@ -6,13 +6,29 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum HumanSceneError {
     /// A file cannot be read.
-    #[error("{file}: cannot read: {message}")]
+    #[error("{file}: cannot read: {source}")]
     Io {
         /// The file.
         file: PathBuf,
-        /// The system's message.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
     },
+    /// A file is not valid TOML or does not have the layout of a scene file.
+    #[error("{file}: {}", muscle::params::one_line(&source.to_string()))]
+    Toml {
+        /// The file.
+        file: PathBuf,
+        /// The parser's error, with the line.
+        #[source]
+        source: Box<toml::de::Error>,
+    },
+    /// The joint-range file (`joints.toml`) cannot be parsed.
+    #[error(transparent)]
+    JointSet(#[from] human_body::joint_set::JointSetError),
+    /// The muscle-set file (`muscles.toml`) cannot be parsed.
+    #[error(transparent)]
+    MuscleSet(#[from] human_body::muscle_set::MuscleSetError),
     /// A field of a file is missing, unknown, of the wrong type or out of range.
     #[error("{file}: {field}{}{message}", if field.is_empty() { "" } else { ": " })]
     Field {
@@ -31,6 +47,15 @@ pub enum HumanSceneError {
         /// What is wrong.
         message: String,
     },
+    /// A muscle's path cannot be built from the body files.
+    #[error("{file}: {source}")]
+    Path {
+        /// The file that describes the path.
+        file: PathBuf,
+        /// The path's error.
+        #[source]
+        source: Box<rapier_actuator::ActuatorError>,
+    },
     /// The URDF cannot be loaded.
     #[error(transparent)]
     Skeleton(#[from] rapier_actuator::skeleton::SkeletonError),
@@ -43,15 +68,44 @@ pub enum HumanSceneError {
         /// The model's name.
         model: &'static str,
     },
-    /// A muscle's parameter file or model cannot be used.
-    #[error("{file}: muscle `{muscle}`: {message}")]
+    /// A muscle's parameter file cannot be read or does not describe the model.
+    #[error("muscle `{muscle}`: {source}")]
+    Parameters {
+        /// The muscle.
+        muscle: String,
+        /// The reader's error (it names the file).
+        #[source]
+        source: Box<muscle::ParamError>,
+    },
+    /// A muscle's model rejects its input or fails while it is held at a length.
+    #[error("{file}: muscle `{muscle}`: {source}")]
     Model {
         /// The parameter file.
         file: PathBuf,
         /// The muscle.
         muscle: String,
-        /// The reader's or model's message.
-        message: String,
+        /// The model's error.
+        #[source]
+        source: muscle::ModelError,
+    },
+    /// An observer of a run (e.g. a recording) failed.
+    #[error("{file}: observer: {source}")]
+    Observer {
+        /// The scene file.
+        file: PathBuf,
+        /// The observer's error.
+        #[source]
+        source: crate::run::ObserverError,
+    },
+    /// The worker threads of a batch could not be started (every run of the batch reports
+    /// the same error).
+    #[error("{file}: cannot start the worker threads: {source}")]
+    Threads {
+        /// The scene file of the run.
+        file: PathBuf,
+        /// The thread pool's error.
+        #[source]
+        source: std::sync::Arc<rayon::ThreadPoolBuildError>,
     },
     /// A muscle or band failed while stepping (a zero-length path, a model error).
     #[error("{scene}: at t = {time_s} s: {source}")]

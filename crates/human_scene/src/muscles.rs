@@ -69,17 +69,14 @@ pub fn parameter_file(models: &Path, muscle: &str) -> PathBuf {
 
 /// Reads `muscles.toml`.
 pub fn read_muscle_set(file: &Path) -> Result<MuscleSetFile, HumanSceneError> {
-    let text = std::fs::read_to_string(file).map_err(|e| HumanSceneError::Io {
+    let text = std::fs::read_to_string(file).map_err(|source| HumanSceneError::Io {
         file: file.to_path_buf(),
-        message: e.to_string(),
+        source,
     })?;
-    MuscleSetFile::from_toml_str(&text, &file.display().to_string()).map_err(|e| {
-        HumanSceneError::Field {
-            file: file.to_path_buf(),
-            field: String::new(),
-            message: e.to_string(),
-        }
-    })
+    Ok(MuscleSetFile::from_toml_str(
+        &text,
+        &file.display().to_string(),
+    )?)
 }
 
 /// Builds every muscle of `set` as a `model` actuator on `body` (zero activation), inserted
@@ -180,9 +177,9 @@ pub fn build_muscles(
                             t.coordinate_rad.clone(),
                             t.position_m.clone(),
                         )
-                        .map_err(|source| HumanSceneError::Body {
+                        .map_err(|source| HumanSceneError::Path {
                             file: file.to_path_buf(),
-                            message: format!("{source}"),
+                            source: Box::new(source),
                         })
                     };
                     // The tables give the whole position: no offset, one term.
@@ -210,16 +207,17 @@ pub fn build_muscles(
             .collect();
         let path =
             MusclePath::with_coordinates(&line.name, points, path_coordinates, &world.bodies)
-                .map_err(|e| body_error(e.to_string()))?;
+                .map_err(|source| HumanSceneError::Path {
+                    file: file.to_path_buf(),
+                    source: Box::new(source),
+                })?;
         let parameters = parameter_file(models, &line.name);
-        let model_error = |message: String| HumanSceneError::Model {
-            file: parameters.clone(),
+        let param_error = |source| HumanSceneError::Parameters {
             muscle: line.name.clone(),
-            message,
+            source: Box::new(source),
         };
-        let file = muscle::params::ParameterFile::load(&parameters)
-            .map_err(|e| model_error(e.to_string()))?;
-        let boxed = build_model(model, &file, &options).map_err(|e| model_error(e.to_string()))?;
+        let file = muscle::params::ParameterFile::load(&parameters).map_err(param_error)?;
+        let boxed = build_model(model, &file, &options).map_err(param_error)?;
         let handle = muscles.insert(MuscleActuator::new(
             line.name.clone(),
             path,
@@ -249,22 +247,17 @@ pub fn use_vexat_reflex(
 ) -> Result<(), HumanSceneError> {
     let options = ModelOptions::default();
     for (i, m) in body_muscles.iter().enumerate() {
-        let model_error = |message: String| HumanSceneError::Model {
-            file: m.parameters.clone(),
+        let param_error = |source| HumanSceneError::Parameters {
             muscle: m.name.clone(),
-            message,
+            source: Box::new(source),
         };
-        let file = muscle::params::ParameterFile::load(&m.parameters)
-            .map_err(|e| model_error(e.to_string()))?;
-        let vexat = Vexat::from_file(&file, options.initialization)
-            .map_err(|e| model_error(e.to_string()))?;
+        let file = muscle::params::ParameterFile::load(&m.parameters).map_err(param_error)?;
+        let vexat = Vexat::from_file(&file, options.initialization).map_err(param_error)?;
         let settings = ReflexSettings {
             default_excitation: default_excitation(i),
             ..ReflexSettings::from_card(vexat.params())
         };
-        let vexat = vexat
-            .with_reflex(settings)
-            .map_err(|e| model_error(e.to_string()))?;
+        let vexat = vexat.with_reflex(settings).map_err(param_error)?;
         if let Some(actuator) = muscles.get_mut(m.handle) {
             actuator.set_model(Box::new(vexat));
         }

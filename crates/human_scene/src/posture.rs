@@ -317,29 +317,29 @@ fn held_forces(
     length_m: f64,
     muscle: &str,
 ) -> Result<(f64, f64), HumanSceneError> {
-    let error = |message: String| HumanSceneError::Model {
+    let param_error = |source| HumanSceneError::Parameters {
+        muscle: muscle.to_string(),
+        source: Box::new(source),
+    };
+    let error = |source| HumanSceneError::Model {
         file: parameters.to_path_buf(),
         muscle: muscle.to_string(),
-        message,
+        source,
     };
-    let file = muscle::params::ParameterFile::load(parameters).map_err(|e| error(e.to_string()))?;
+    let file = muscle::params::ParameterFile::load(parameters).map_err(param_error)?;
     let force = |activation: f64| -> Result<f64, HumanSceneError> {
-        let mut m = build_model(model, &file, options).map_err(|e| error(e.to_string()))?;
+        let mut m = build_model(model, &file, options).map_err(param_error)?;
         let input = |time_s: f64| MuscleInput {
             time_s,
             path_length_m: length_m,
             path_velocity_m_per_s: 0.0,
             control: Control::Activation(activation),
         };
-        let mut out = m
-            .initialize(&input(0.0))
-            .map_err(|e| error(e.to_string()))?;
+        let mut out = m.initialize(&input(0.0)).map_err(error)?;
         let dt = m.reference_time_step_s();
         let steps = (SETTLE_S / dt).round() as usize;
         for k in 1..=steps {
-            out = m
-                .step(&input(k as f64 * dt), dt)
-                .map_err(|e| error(e.to_string()))?;
+            out = m.step(&input(k as f64 * dt), dt).map_err(error)?;
         }
         Ok(out.force_n.unwrap_or(0.0))
     };

@@ -15,7 +15,7 @@ use std::path::Path;
 use rapier_actuator::record::{RecordError, RecordView, SceneRecorder};
 use rapier3d::dynamics::RigidBodyHandle;
 
-use crate::run::{HumanRun, RunObserver};
+use crate::run::{HumanRun, ObserverError, RunObserver};
 
 /// Muscle force drawn fully red, N.
 pub const MUSCLE_FORCE_SCALE_N: f64 = 1000.0;
@@ -170,15 +170,15 @@ impl HumanRecorder {
 }
 
 impl RunObserver for HumanRecorder {
-    fn observe(&mut self, run: &HumanRun) -> Result<(), String> {
-        self.log_contacts(run).map_err(|e| e.to_string())?;
+    fn observe(&mut self, run: &HumanRun) -> Result<(), ObserverError> {
+        self.log_contacts(run)?;
         if run.steps_taken().is_multiple_of(self.every) || run.is_finished() {
-            self.record(run).map_err(|e| e.to_string())?;
+            self.record(run)?;
         }
         Ok(())
     }
 
-    fn finish(self: Box<Self>) -> Result<(), String> {
-        self.recorder.finish().map_err(|e| e.to_string())
+    fn finish(self: Box<Self>) -> Result<(), ObserverError> {
+        Ok(self.recorder.finish()?)
     }
 }

@@ -36,12 +36,15 @@ use crate::sled::Sled;
 /// Height of the pelvis origin above the floor in the standing reference pose, m (sheet §1).
 pub const STANDING_PELVIS_HEIGHT_M: f64 = 0.95;
 
+/// Why an observer failed: its own error type, boxed (a recording's, a file's).
+pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
+
 /// Something that watches a run step by step (a recorder, say).
 pub trait RunObserver: Send {
     /// Called once after the run is built and after every step.
-    fn observe(&mut self, run: &HumanRun) -> Result<(), String>;
+    fn observe(&mut self, run: &HumanRun) -> Result<(), ObserverError>;
     /// Called once at the end.
-    fn finish(self: Box<Self>) -> Result<(), String>;
+    fn finish(self: Box<Self>) -> Result<(), ObserverError>;
 }
 
 /// Which model and control a run uses.
@@ -527,9 +530,9 @@ impl HumanRun {
         mut self,
         mut observer: Box<dyn RunObserver>,
     ) -> Result<RunResult, HumanSceneError> {
-        let observe_error = |run: &HumanRun, message: String| HumanSceneError::Io {
+        let observe_error = |run: &HumanRun, source| HumanSceneError::Observer {
             file: run.file.path.clone(),
-            message: format!("observer: {message}"),
+            source,
         };
         observer
             .observe(&self)

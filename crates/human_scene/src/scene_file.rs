@@ -187,9 +187,9 @@ impl HumanSceneFile {
     /// scene is built).
     pub fn load(path: impl AsRef<Path>) -> Result<Self, HumanSceneError> {
         let path = path.as_ref().to_path_buf();
-        let text = std::fs::read_to_string(&path).map_err(|e| HumanSceneError::Io {
+        let text = std::fs::read_to_string(&path).map_err(|source| HumanSceneError::Io {
             file: path.clone(),
-            message: e.to_string(),
+            source,
         })?;
         Self::parse(&text, path)
     }
@@ -197,10 +197,9 @@ impl HumanSceneFile {
     /// Parses and validates scene-file text; `path` names the file in errors and anchors the
     /// relative paths.
     pub fn parse(text: &str, path: PathBuf) -> Result<Self, HumanSceneError> {
-        let raw: RawScene = toml::from_str(text).map_err(|e| HumanSceneError::Field {
+        let raw: RawScene = toml::from_str(text).map_err(|e| HumanSceneError::Toml {
             file: path.clone(),
-            field: String::new(),
-            message: e.message().to_string(),
+            source: Box::new(e),
         })?;
         let field = |name: &str, message: String| HumanSceneError::Field {
             file: path.clone(),

@@ -49,12 +49,13 @@ pub enum HumanError {
     #[error(transparent)]
     Write(#[from] benchmark::BenchmarkError),
     /// A figure cannot be written.
-    #[error("{file}: {message}")]
-    Output {
+    #[error("{file}: {source}")]
+    Figure {
         /// The file.
         file: PathBuf,
-        /// What went wrong.
-        message: String,
+        /// The figure's error.
+        #[source]
+        source: benchmark::figure::FigureError,
     },
     /// `--record` in a build without Rerun.
     #[error("--record: this musclebench was built without the `rerun` feature")]
@@ -186,10 +187,12 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
     files.push(file);
     for (name, figure) in figures(&results) {
         let file = options.out.join(format!("{name}.png"));
-        figure.save_png(&file).map_err(|e| HumanError::Output {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
+        figure
+            .save_png(&file)
+            .map_err(|source| HumanError::Figure {
+                file: file.clone(),
+                source,
+            })?;
         files.push(file);
     }
     let file = options.out.join("report.md");
@@ -218,14 +221,23 @@ fn recorder_factory(dir: &Path, record: bool) -> Result<Option<Box<ObserverFacto
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default();
             let folder = dir.join(scene);
-            std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+            std::fs::create_dir_all(&folder).map_err(|source| {
+                benchmark::BenchmarkError::Output {
+                    file: folder.clone(),
+                    source,
+                }
+            })?;
             let file = folder.join(format!(
                 "{}_{}.rrd",
                 planned.spec.model.name(),
                 planned.spec.control.name()
             ));
-            let recorder = HumanRecorder::to_file(&file, run, RECORD_EVERY_STEPS)
-                .map_err(|e| format!("{}: {e}", file.display()))?;
+            let recorder = HumanRecorder::to_file(&file, run, RECORD_EVERY_STEPS).map_err(|e| {
+                benchmark::BenchmarkError::Observer {
+                    file: file.clone(),
+                    source: Box::new(e),
+                }
+            })?;
             Ok(Box::new(recorder) as Box<dyn human_scene::run::RunObserver>)
         },
     )))
