@@ -16,12 +16,35 @@ use muscle::stepping::{ControlKind, Trajectory};
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
     /// The file cannot be opened or read.
-    #[error("{file}: cannot read: {message}")]
+    #[error("{file}: cannot read: {source}")]
     Io {
         /// The file.
         file: PathBuf,
-        /// What went wrong.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is not well-formed CSV (a bad header, a row with a different number of
+    /// fields, text that is not UTF-8).
+    #[error("{file}: line {line}: {source}")]
+    Csv {
+        /// The file.
+        file: PathBuf,
+        /// Line number (header = 1; 0 where the reader does not say).
+        line: u64,
+        /// The CSV reader's error.
+        #[source]
+        source: csv::Error,
+    },
+    /// The columns do not make a trajectory (other than a bad value or time, reported as
+    /// [`InputError::Value`]).
+    #[error("{file}: {source}")]
+    Trajectory {
+        /// The file.
+        file: PathBuf,
+        /// The trajectory's error.
+        #[source]
+        source: TrajectoryError,
     },
     /// A required column is absent.
     #[error("{file}: missing column `{column}` (the header has: {header})")]
@@ -41,7 +64,7 @@ pub enum InputError {
         /// The file.
         file: PathBuf,
     },
-    /// A row that is not well-formed CSV or has too few fields.
+    /// A row with too few fields.
     #[error("{file}: line {line}: {message}")]
     Row {
         /// The file.
@@ -76,20 +99,19 @@ pub enum InputError {
 /// Reads `path` into a [`Trajectory`].
 pub fn read_input(path: &Path) -> Result<Trajectory, InputError> {
     let file = path.to_path_buf();
+    let opened = std::fs::File::open(path).map_err(|source| InputError::Io {
+        file: file.clone(),
+        source,
+    })?;
+    let csv_error = |source: csv::Error| InputError::Csv {
+        file: file.clone(),
+        line: source.position().map_or(0, |p| p.line()),
+        source,
+    };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| InputError::Io {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-    let header = reader
-        .headers()
-        .map_err(|e| InputError::Io {
-            file: file.clone(),
-            message: e.to_string(),
-        })?
-        .clone();
+        .from_reader(opened);
+    let header = reader.headers().map_err(csv_error)?.clone();
     let find = |name: &str| header.iter().position(|h| h == name);
     let missing = |column| InputError::MissingColumn {
         file: file.clone(),
@@ -112,11 +134,7 @@ pub fn read_input(path: &Path) -> Result<Trajectory, InputError> {
     let mut values: [Vec<f64>; 3] = Default::default();
     let mut lines = Vec::new();
     for record in reader.records() {
-        let record = record.map_err(|e| InputError::Row {
-            file: file.clone(),
-            line: e.position().map_or(0, |p| p.line()),
-            message: e.to_string(),
-        })?;
+        let record = record.map_err(csv_error)?;
         let line = record.position().map_or(0, |p| p.line());
         for (k, &(index, name)) in columns.iter().enumerate() {
             let text = record.get(index).ok_or_else(|| InputError::Row {
@@ -169,10 +187,9 @@ pub fn read_input(path: &Path) -> Result<Trajectory, InputError> {
                 "{value} does not increase (previous row has {previous}); times must be sorted and unique"
             ),
         },
-        other => InputError::Row {
+        other => InputError::Trajectory {
             file,
-            line: 0,
-            message: other.to_string(),
+            source: other,
         },
     })
 }

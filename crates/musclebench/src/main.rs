@@ -223,20 +223,26 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            let mut message = error.to_string();
-            let mut source = error.source();
-            while let Some(cause) = source {
-                let text = cause.to_string();
-                if !message.contains(&text) {
-                    message.push_str(": ");
-                    message.push_str(&text);
-                }
-                source = cause.source();
-            }
-            eprintln!("error: {message}");
+            eprintln!("error: {}", error_line(error.as_ref()));
             ExitCode::FAILURE
         }
     }
+}
+
+/// `error` followed by each of its sources whose text the line does not hold yet, joined by
+/// `: `, on one line (parser errors quote the file over several lines).
+fn error_line(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut line = muscle::params::one_line(&error.to_string());
+    let mut source = error.source();
+    while let Some(cause) = source {
+        let text = muscle::params::one_line(&cause.to_string());
+        if !line.contains(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+        source = cause.source();
+    }
+    line
 }
 
 fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {

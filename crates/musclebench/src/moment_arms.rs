@@ -62,16 +62,19 @@ pub struct MomentArmSummary {
 pub enum MomentArmsError {
     /// The file is neither kind of scene file.
     #[error(
-        "{file}: neither a scene file ({scene}) nor a human scene file ({human})",
+        "{file}: neither a scene file ({}) nor a human scene file ({})",
+        muscle::params::one_line(&scene.to_string()),
+        muscle::params::one_line(&human.to_string()),
         file = file.display()
     )]
     NotAScene {
         /// The file.
         file: PathBuf,
         /// Why it is not a `musclebench scene` file.
-        scene: String,
-        /// Why it is not a human scene file.
-        human: String,
+        scene: Box<SceneError>,
+        /// Why it is not a human scene file (the source: the file is tried as one last).
+        #[source]
+        human: Box<HumanSceneError>,
     },
     /// The scene file cannot be built.
     #[error(transparent)]
@@ -97,12 +100,22 @@ pub enum MomentArmsError {
     #[error("{0}")]
     BadRange(String),
     /// An output file could not be written.
-    #[error("{file}: cannot write: {message}", file = file.display())]
+    #[error("{file}: cannot write: {source}", file = file.display())]
     Output {
         /// The file.
         file: PathBuf,
-        /// What went wrong.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The figure could not be drawn or written.
+    #[error("{file}: cannot write: {source}", file = file.display())]
+    Figure {
+        /// The file.
+        file: PathBuf,
+        /// The figure's error.
+        #[source]
+        source: benchmark::figure::FigureError,
     },
 }
 
@@ -134,12 +147,12 @@ fn load(file: &Path) -> Result<Model, MomentArmsError> {
                 muscles,
             });
         }
-        Err(e) => one_line(&e.to_string()),
+        Err(e) => e,
     };
     let human_file = HumanSceneFile::load(file).map_err(|e| MomentArmsError::NotAScene {
         file: file.to_path_buf(),
-        scene: scene_error,
-        human: one_line(&e.to_string()),
+        scene: Box::new(scene_error),
+        human: Box::new(e),
     })?;
     // The geometry does not depend on the model or the control; the muscles stay off.
     let spec = human_scene::RunSpec {
@@ -234,9 +247,9 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
             results[m].push(path.moment_arm(name, &axis, |h| poses.get(h), &mut scratch)?);
         }
     }
-    std::fs::create_dir_all(&options.out).map_err(|e| MomentArmsError::Output {
+    std::fs::create_dir_all(&options.out).map_err(|source| MomentArmsError::Output {
         file: options.out.clone(),
-        message: e.to_string(),
+        source,
     })?;
     let mut csv = String::from("muscle,coordinate,coordinate_rad,length_m,moment_arm_m\n");
     for ((name, _), rows) in dependent.iter().zip(&results) {
@@ -252,9 +265,9 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
     let temporary = options.out.join(".moment_arms.csv.tmp");
     std::fs::write(&temporary, csv)
         .and_then(|()| std::fs::rename(&temporary, &csv_file))
-        .map_err(|e| MomentArmsError::Output {
+        .map_err(|source| MomentArmsError::Output {
             file: csv_file.clone(),
-            message: e.to_string(),
+            source,
         })?;
     let mut panel = Panel::new(
         format!(
@@ -295,27 +308,19 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
     let temporary = options.out.join(".moment_arms.tmp.png");
     figure
         .save_png(&temporary)
-        .map_err(|e| e.to_string())
-        .and_then(|()| std::fs::rename(&temporary, &png_file).map_err(|e| e.to_string()))
-        .map_err(|message| MomentArmsError::Output {
+        .map_err(|source| MomentArmsError::Figure {
             file: png_file.clone(),
-            message,
+            source,
         })?;
+    std::fs::rename(&temporary, &png_file).map_err(|source| MomentArmsError::Output {
+        file: png_file.clone(),
+        source,
+    })?;
     Ok(MomentArmSummary {
         muscles: dependent.iter().map(|(n, _)| n.clone()).collect(),
         rows: dependent.len() * values.len(),
         files: vec![csv_file, png_file],
     })
-}
-
-/// `text` on one line: its lines trimmed and joined by spaces (parser messages quote the file
-/// over several lines).
-fn one_line(text: &str) -> String {
-    text.lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty())
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 /// Line colours, repeated beyond eight muscles (Okabe–Ito, then black).

@@ -34,16 +34,30 @@ pub enum SceneRunError {
     /// The scene is invalid or failed while stepping.
     #[error(transparent)]
     Scene(#[from] SceneError),
-    /// The Rerun recording failed, or this build has no Rerun support.
-    #[error("{0}")]
-    Record(String),
+    /// The Rerun recording failed.
+    #[cfg(feature = "rerun")]
+    #[error("{file}: {source}")]
+    Record {
+        /// The recording's file.
+        file: PathBuf,
+        /// The recording's error.
+        #[source]
+        source: rapier_actuator::record::RecordError,
+    },
+    /// A recording was asked for, but this build has no Rerun support.
+    #[error("{file}: this musclebench was built without the `rerun` feature")]
+    NoRerun {
+        /// The recording's file.
+        file: PathBuf,
+    },
     /// An output file could not be written.
-    #[error("{file}: cannot write: {message}")]
+    #[error("{file}: cannot write: {source}")]
     Output {
         /// The file.
         file: PathBuf,
-        /// What went wrong.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
     },
 }
 
@@ -140,9 +154,9 @@ pub fn run_scene(
     if let Some(r) = recorder {
         r.finish()?;
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| SceneRunError::Output {
+    std::fs::create_dir_all(out_dir).map_err(|source| SceneRunError::Output {
         file: out_dir.to_path_buf(),
-        message: e.to_string(),
+        source,
     })?;
     let validity: Vec<(String, ValidityRecord)> = scene
         .muscles()
@@ -164,9 +178,9 @@ pub fn run_scene(
         .chain(&joints)
         .chain(std::iter::once(&(String::new(), summary_table)))
     {
-        std::fs::write(&table.file, &table.text).map_err(|e| SceneRunError::Output {
+        std::fs::write(&table.file, &table.text).map_err(|source| SceneRunError::Output {
             file: table.file.clone(),
-            message: e.to_string(),
+            source,
         })?;
         files.push(table.file.clone());
     }
@@ -234,30 +248,41 @@ fn push_row<'a>(text: &mut String, values: impl Iterator<Item = &'a f64>) {
 /// The Rerun recording of a scene run, or an error where the build lacks the `rerun` feature.
 struct Recorder {
     #[cfg(feature = "rerun")]
+    file: PathBuf,
+    #[cfg(feature = "rerun")]
     inner: rapier_actuator::record::SceneRecorder,
 }
 
 impl Recorder {
     #[cfg(feature = "rerun")]
     fn start(path: &Path, scene: &Scene) -> Result<Self, SceneRunError> {
-        let inner = rapier_actuator::record::SceneRecorder::to_file(path, scene.view())
-            .map_err(|e| SceneRunError::Record(format!("{}: {e}", path.display())))?;
-        Ok(Self { inner })
+        let inner = rapier_actuator::record::SceneRecorder::to_file(path, scene.view()).map_err(
+            |source| SceneRunError::Record {
+                file: path.to_path_buf(),
+                source,
+            },
+        )?;
+        Ok(Self {
+            file: path.to_path_buf(),
+            inner,
+        })
     }
 
     #[cfg(not(feature = "rerun"))]
     fn start(path: &Path, _scene: &Scene) -> Result<Self, SceneRunError> {
-        Err(SceneRunError::Record(format!(
-            "{}: this musclebench was built without the `rerun` feature",
-            path.display()
-        )))
+        Err(SceneRunError::NoRerun {
+            file: path.to_path_buf(),
+        })
     }
 
     fn record(&self, scene: &Scene) -> Result<(), SceneRunError> {
         #[cfg(feature = "rerun")]
         self.inner
             .record(scene.view())
-            .map_err(|e| SceneRunError::Record(e.to_string()))?;
+            .map_err(|source| SceneRunError::Record {
+                file: self.file.clone(),
+                source,
+            })?;
         #[cfg(not(feature = "rerun"))]
         let _ = scene;
         Ok(())
@@ -267,7 +292,10 @@ impl Recorder {
         #[cfg(feature = "rerun")]
         self.inner
             .finish()
-            .map_err(|e| SceneRunError::Record(e.to_string()))?;
+            .map_err(|source| SceneRunError::Record {
+                file: self.file,
+                source,
+            })?;
         Ok(())
     }
 }

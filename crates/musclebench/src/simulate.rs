@@ -54,9 +54,18 @@ pub enum SimulateError {
     /// The input file is invalid.
     #[error(transparent)]
     Input(#[from] InputError),
-    /// Invalid `--dt`, `--every` or `--resample`.
+    /// Invalid `--resample`.
     #[error("{0}")]
     Options(String),
+    /// Invalid `--dt` or `--every`.
+    #[error("--dt {dt_s} / --every: {source}")]
+    Stepping {
+        /// The time step, s.
+        dt_s: f64,
+        /// Why the stepping is rejected.
+        #[source]
+        source: muscle::TrajectoryError,
+    },
     /// The model failed while stepping.
     #[error("{model} on {input}: {source}")]
     Step {
@@ -68,13 +77,27 @@ pub enum SimulateError {
         #[source]
         source: muscle::ModelError,
     },
+    /// The output's directory, or a temporary file in it, could not be created.
+    #[error("{file}: cannot write: cannot create {what} {}: {source}", directory.display())]
+    Directory {
+        /// The output file.
+        file: PathBuf,
+        /// Its directory.
+        directory: PathBuf,
+        /// `the directory` or `a file in`.
+        what: &'static str,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
     /// The output could not be written.
-    #[error("{file}: cannot write: {message}")]
+    #[error("{file}: cannot write: {source}")]
     Output {
         /// The output file.
         file: PathBuf,
-        /// What went wrong.
-        message: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
     },
 }
 
@@ -99,30 +122,30 @@ pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateEr
         Some(every) => ReferenceStepping::new(dt_s, every),
         None => ReferenceStepping::at_1khz(dt_s),
     }
-    .map_err(|e| SimulateError::Options(format!("--dt {dt_s} / --every: {e}")))?;
+    .map_err(|source| SimulateError::Stepping { dt_s, source })?;
 
-    let output_error = |message: String| SimulateError::Output {
+    let output_error = |source| SimulateError::Output {
         file: options.out.clone(),
-        message,
+        source,
     };
     let directory = match options.out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    std::fs::create_dir_all(&directory)
-        .map_err(|e| output_error(format!("cannot create {}: {e}", directory.display())))?;
+    let directory_error = |what, source| SimulateError::Directory {
+        file: options.out.clone(),
+        directory: directory.clone(),
+        what,
+        source,
+    };
+    std::fs::create_dir_all(&directory).map_err(|e| directory_error("the directory", e))?;
     let temporary = tempfile::Builder::new()
         .prefix(".musclebench-")
         .suffix(".csv.partial")
         .tempfile_in(&directory)
-        .map_err(|e| {
-            output_error(format!(
-                "cannot create a file in {}: {e}",
-                directory.display()
-            ))
-        })?;
+        .map_err(|e| directory_error("a file in", e))?;
     let mut writer = std::io::BufWriter::new(temporary);
-    write_header(&mut writer, model.state_names()).map_err(|e| output_error(e.to_string()))?;
+    write_header(&mut writer, model.state_names()).map_err(output_error)?;
 
     let mut rows = 0;
     let mut peak: Option<(f64, f64)> = None;
@@ -164,14 +187,14 @@ pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateEr
             source,
         })?;
     if let Some(e) = write_failure {
-        return Err(output_error(e.to_string()));
+        return Err(output_error(e));
     }
     let temporary = writer
         .into_inner()
-        .map_err(|e| output_error(e.error().to_string()))?;
+        .map_err(|e| output_error(e.into_error()))?;
     temporary
         .persist(&options.out)
-        .map_err(|e| output_error(e.error.to_string()))?;
+        .map_err(|e| output_error(e.error))?;
     Ok(SimulateSummary {
         dt_s,
         steps: stepping.last_step(&trajectory),

@@ -316,6 +316,51 @@ fn parameter_errors() {
 }
 
 #[test]
+fn an_error_and_its_sources_print_on_one_line_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(
+        dir.path(),
+        "in.csv",
+        "time_s,path_length_m,activation\n0,0.05,0\n0.01,0.05,0\n",
+    );
+    let out = dir.path().join("out.csv");
+    // A TOML parser error spans several lines; the message and its source chain do not.
+    let bad = write(dir.path(), "bad.toml", "description = \nvariant = \"y\"\n");
+    let run = simulate(&[
+        "--model",
+        "mat156",
+        "--params",
+        s(&bad),
+        "--input",
+        s(&input),
+        "--out",
+        s(&out),
+    ]);
+    assert!(!run.success);
+    let message = run.stderr.trim_end();
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(message.contains("bad.toml: not valid TOML: "), "{message}");
+    assert_eq!(message.matches("TOML parse error").count(), 1, "{message}");
+    // The operating system's error is the source and part of the message: printed once.
+    let missing = dir.path().join("missing.csv");
+    let run = simulate(&[
+        "--model",
+        "mat156",
+        "--params",
+        s(&params("hl2002")),
+        "--input",
+        s(&missing),
+        "--out",
+        s(&out),
+    ]);
+    assert!(!run.success);
+    let message = run.stderr.trim_end();
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(message.contains("missing.csv: cannot read: "), "{message}");
+    assert_eq!(message.matches("(os error").count(), 1, "{message}");
+}
+
+#[test]
 fn every_model_writes_unique_columns() {
     // Regression: a state called `activation` duplicated the activation column.
     let dir = tempfile::tempdir().unwrap();
