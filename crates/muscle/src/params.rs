@@ -613,11 +613,13 @@ mod tests {
     fn errors_keep_their_source() {
         use std::error::Error;
         let err = file("description = \n").unwrap_err();
-        let source = err.source().expect("a syntax error has a source");
-        let toml = source
-            .downcast_ref::<toml::de::Error>()
-            .expect("the parser's error");
+        let ParamError::Syntax { source: toml, .. } = &err else {
+            panic!("expected a syntax error, got {err:?}");
+        };
         assert!(err.to_string().ends_with(&one_line(&toml.to_string())));
+        // The boxed parser error is the source (downcast as the box it is stored in).
+        let source = err.source().expect("a syntax error has a source");
+        assert!(source.downcast_ref::<Box<toml::de::Error>>().is_some());
         let err = ParameterFile::load("/nonexistent/test.toml").unwrap_err();
         let io = err
             .source()
