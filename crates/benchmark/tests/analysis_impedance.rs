@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use benchmark::analysis::error::AnalysisError;
+use benchmark::analysis::error::{AnalysisError, NoAnalysisBand};
 use benchmark::analysis::impedance::{
     KIRSCH_DAMPING_N_S_PER_MM, KIRSCH_STIFFNESS_N_PER_MM, PAPER_COHERENCE_THRESHOLD,
     SAMPLE_INTERVAL_S, SCRIPT_COHERENCE_THRESHOLD, SystemIdentification, reference_line_rmse,
@@ -286,11 +286,11 @@ fn band_rules_give_the_hand_derived_bins() {
     );
     assert!(matches!(
         band,
-        Err(AnalysisError::NoAnalysisBand {
+        Err(AnalysisError::NoAnalysisBand(NoAnalysisBand {
             lowest_bin: 31,
             highest_bin: 29,
             ..
-        })
+        }))
     ));
     // A bandwidth below 3.9 Hz leaves no allowed bin.
     assert!(matches!(

@@ -76,20 +76,8 @@ pub enum AnalysisError {
         name: &'static str,
     },
     /// The coherence rules leave no analysis band of at least two bins.
-    #[error(
-        "no analysis band: the coherent bins run from {lowest_bin} to {highest_bin} \
-         (bins {first_allowed_bin} to {last_allowed_bin} are allowed)"
-    )]
-    NoAnalysisBand {
-        /// The lowest bin the coherence rules allow (`k_lo`).
-        lowest_bin: usize,
-        /// The highest bin the coherence rules allow (`k_hi`).
-        highest_bin: usize,
-        /// The first bin at or above the lower frequency limit (`k_min`).
-        first_allowed_bin: usize,
-        /// The last bin at or below the bandwidth limit (`k_max`).
-        last_allowed_bin: usize,
-    },
+    #[error(transparent)]
+    NoAnalysisBand(#[from] NoAnalysisBand),
     /// A comparison needs a curve's value at a frequency outside the curve's range.
     #[error("{name} has no value at {frequency_hz} Hz (no extrapolation)")]
     OutsideCurve {
@@ -101,6 +89,24 @@ pub enum AnalysisError {
     /// The FFT library refused a buffer.
     #[error(transparent)]
     Fft(#[from] realfft::FftError),
+}
+
+/// The coherence rules leave no analysis band of at least two bins (a result of a trial, not
+/// only an error: its fit and metrics are then `null`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "no analysis band: the coherent bins run from {lowest_bin} to {highest_bin} \
+     (bins {first_allowed_bin} to {last_allowed_bin} are allowed)"
+)]
+pub struct NoAnalysisBand {
+    /// The lowest bin the coherence rules allow (`k_lo`).
+    pub lowest_bin: usize,
+    /// The highest bin the coherence rules allow (`k_hi`).
+    pub highest_bin: usize,
+    /// The first bin at or above the lower frequency limit (`k_min`).
+    pub first_allowed_bin: usize,
+    /// The last bin at or below the bandwidth limit (`k_max`).
+    pub last_allowed_bin: usize,
 }
 
 /// Checks that `values` is not empty and holds only finite numbers.

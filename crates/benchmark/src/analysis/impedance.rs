@@ -27,7 +27,7 @@ use std::ops::RangeInclusive;
 
 use realfft::num_complex::Complex;
 
-use super::error::{AnalysisError, require_finite, require_length};
+use super::error::{AnalysisError, NoAnalysisBand, require_finite, require_length};
 use super::interpolate::{Extrapolation, interp_linear, linspace, rms, sorted_by_x};
 use super::least_squares::{LeastSquaresOptions, levenberg_marquardt};
 use super::spectral::{
@@ -190,12 +190,13 @@ pub fn select_analysis_band(
         _ => highest_allowed_bin,
     };
     if highest_bin <= lowest_bin {
-        return Err(AnalysisError::NoAnalysisBand {
+        return Err(NoAnalysisBand {
             lowest_bin,
             highest_bin,
             first_allowed_bin: lowest_allowed_bin,
             last_allowed_bin: highest_allowed_bin,
-        });
+        }
+        .into());
     }
     Ok(AnalysisBand {
         lowest_allowed_bin,

@@ -2,7 +2,7 @@
 //! identification of every trial, the comparisons of the two 1.6 mm trials with Kirsch Fig 3,
 //! and the stiffness and damping of the force series against the Fig 12 reference lines.
 
-use crate::analysis::error::AnalysisError;
+use crate::analysis::error::{AnalysisError, NoAnalysisBand};
 use crate::analysis::impedance::{
     ImpedanceEstimate, KIRSCH_DAMPING_N_S_PER_MM, KIRSCH_STIFFNESS_N_PER_MM, SystemIdentification,
     preprocess_trial, reference_line_rmse,
@@ -25,7 +25,7 @@ pub struct TrialAnalysis {
     pub nominal_force_n: f64,
     /// The estimate, or why the coherence rules left no analysis band (§4.6 step 5: then
     /// there is no fit and the trial's metrics are `null`).
-    pub estimate: Result<ImpedanceEstimate, String>,
+    pub estimate: Result<ImpedanceEstimate, NoAnalysisBand>,
 }
 
 impl TrialAnalysis {
@@ -153,7 +153,7 @@ pub fn analyse_trial(trial: &TrialResult, threshold: f64) -> Result<TrialAnalysi
     };
     let estimate = match identification.identify(&length_change_m, force_n) {
         Ok(estimate) => Ok(estimate),
-        Err(e @ AnalysisError::NoAnalysisBand { .. }) => Err(e.to_string()),
+        Err(AnalysisError::NoAnalysisBand(no_band)) => Err(no_band),
         Err(e) => return Err(failure(e)),
     };
     Ok(TrialAnalysis {
