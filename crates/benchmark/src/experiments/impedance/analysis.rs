@@ -2,7 +2,7 @@
 //! identification of every trial, the comparisons of the two 1.6 mm trials with Kirsch Fig 3,
 //! and the stiffness and damping of the force series against the Fig 12 reference lines.
 
-use crate::analysis::error::AnalysisError;
+use crate::analysis::error::{AnalysisError, NoAnalysisBand};
 use crate::analysis::impedance::{
     ImpedanceEstimate, KIRSCH_DAMPING_N_S_PER_MM, KIRSCH_STIFFNESS_N_PER_MM, SystemIdentification,
     preprocess_trial, reference_line_rmse,
@@ -25,7 +25,7 @@ pub struct TrialAnalysis {
     pub nominal_force_n: f64,
     /// The estimate, or why the coherence rules left no analysis band (§4.6 step 5: then
     /// there is no fit and the trial's metrics are `null`).
-    pub estimate: Result<ImpedanceEstimate, String>,
+    pub estimate: Result<ImpedanceEstimate, NoAnalysisBand>,
 }
 
 impl TrialAnalysis {
@@ -130,9 +130,9 @@ pub fn analyse_trial(trial: &TrialResult, threshold: f64) -> Result<TrialAnalysi
             trial: spec.id.clone(),
             message: "not an impedance trial id".to_string(),
         })?;
-    let failure = |e: AnalysisError| BenchmarkError::Analysis {
+    let failure = |source| BenchmarkError::AnalysisFailed {
         context: format!("impedance, {} of {}", spec.id, spec.model()),
-        message: e.to_string(),
+        source,
     };
     let nominal_length_m = spec
         .profile
@@ -153,7 +153,7 @@ pub fn analyse_trial(trial: &TrialResult, threshold: f64) -> Result<TrialAnalysi
     };
     let estimate = match identification.identify(&length_change_m, force_n) {
         Ok(estimate) => Ok(estimate),
-        Err(e @ AnalysisError::NoAnalysisBand { .. }) => Err(e.to_string()),
+        Err(AnalysisError::NoAnalysisBand(no_band)) => Err(no_band),
         Err(e) => return Err(failure(e)),
     };
     Ok(TrialAnalysis {
@@ -224,9 +224,9 @@ pub fn fig3_metrics(
     metrics.stiffness_n_per_mm = Some(estimate.spring_damper.stiffness_n_per_mm());
     metrics.damping_n_s_per_mm = Some(estimate.spring_damper.damping_n_s_per_mm());
     if let Some(curves) = experiment {
-        let failure = |what: &str, e: AnalysisError| BenchmarkError::Analysis {
+        let failure = |what: &str, source| BenchmarkError::AnalysisFailed {
             context: format!("impedance, {} {what} RMSE vs Kirsch Fig 3", trial.id),
-            message: e.to_string(),
+            source,
         };
         let gain = &curves.gain_n_per_mm;
         let phase = &curves.phase_deg;
@@ -273,9 +273,9 @@ pub fn series_metrics(series: &[TrialAnalysis]) -> Result<SeriesMetrics, Benchma
     let forces: Vec<f64> = fitted.iter().map(|f| f.0).collect();
     let stiffness: Vec<f64> = fitted.iter().map(|f| f.1).collect();
     let damping: Vec<f64> = fitted.iter().map(|f| f.2).collect();
-    let failure = |e: AnalysisError| BenchmarkError::Analysis {
+    let failure = |source| BenchmarkError::AnalysisFailed {
         context: "impedance, stiffness/damping RMSE vs the Kirsch Fig 12 lines".to_string(),
-        message: e.to_string(),
+        source,
     };
     let vafs = fitted.iter().map(|f| f.3);
     Ok(SeriesMetrics {
