@@ -223,13 +223,20 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
+            // One line: the error, then each cause that it does not already tell. A cause that
+            // quotes the file above its message (a TOML error) is told by its last line.
             let mut message = error.to_string();
             let mut source = error.source();
             while let Some(cause) = source {
                 let text = cause.to_string();
-                if !message.contains(&text) {
+                let lines: Vec<&str> = text
+                    .lines()
+                    .map(str::trim)
+                    .filter(|l| !l.is_empty())
+                    .collect();
+                if lines.last().is_some_and(|last| !message.contains(last)) {
                     message.push_str(": ");
-                    message.push_str(&text);
+                    message.push_str(&lines.join(" "));
                 }
                 source = cause.source();
             }

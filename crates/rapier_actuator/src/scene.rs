@@ -1,8 +1,9 @@
 //! Scene files: a URDF skeleton, muscles along paths on its links, what drives them, and what
-//! to record; read, validated, built into a Rapier world and stepped.
+//! to record; read and validated ([`SceneFile::load`]), then built into a Rapier world
+//! ([`Scene::build`]) and stepped.
 //!
 //! The schema (TOML; paths are relative to the scene file; every field is required unless
-//! marked optional, and unknown fields are errors):
+//! marked optional, and unknown fields are errors in every table):
 //!
 //! ```toml
 //! description = "one-muscle benchmark rig"
@@ -12,9 +13,9 @@
 //! gravity_m_per_s2 = [0.0, 0.0, 0.0]
 //! time_step_s = 0.001              # rigid step; muscles sub-step at their reference step
 //! duration_s = 13.38
-//! solver_iterations = 4            # Rapier substeps per rigid step
+//! solver_iterations = 4            # Rapier substeps per rigid step (an integer, 1 to 100)
 //!
-//! [[muscles]]
+//! [[muscles]]                      # `muscles = []` for none; names are unique
 //! name = "soleus"
 //! model = "vexat"                  # a model of the registry: mat156 | ehtm | vexat | ...
 //! parameters = "../../models/catsoleus/hl2002.toml"
@@ -45,18 +46,27 @@
 //! bodies = ["carriage"]            # link names: pose every recorded step
 //! joints = ["slide"]               # joint names: coordinate every recorded step
 //! muscles = ["soleus"]             # muscle names: inputs, activation, force, states
-//! every = 1                        # record every N rigid steps
+//! every = 1                        # record every N rigid steps (an integer)
 //! ```
 //!
-//! Waveforms (for controls and drivers): `hold` (`value`), `ramp` (`from`, `to`, `start_s`,
-//! `end_s`), `sine` (`offset`, `amplitude`, `frequency_hz`, `start_s`), `piecewise_linear`
-//! (`time_s`, `value`: linear between samples, held beyond), `csv` (`file`, `column`: a CSV with
-//! a `time_s` column, used piecewise linearly). Control values must lie in `[0, 1]`.
+//! Waveforms (for controls and drivers; a table holds the fields of its waveform and no
+//! other's): `hold` (`value`), `ramp` (`from`, `to`, `start_s`, `end_s`), `sine` (`offset`,
+//! `amplitude`, `frequency_hz`, `start_s`), `piecewise_linear` (`time_s`, `value`: linear
+//! between samples, held beyond), `csv` (`file`, `column`: a CSV with a `time_s` column and
+//! unique column names, used piecewise linearly). Control values must lie in `[0, 1]`.
+//!
+//! A file that is not valid TOML, or does not follow the schema (an unknown, missing or stray
+//! field, a value of the wrong type), is a [`SceneError::Schema`] naming the line and the
+//! dotted path of the field (`muscles[0].control`); values out of range are
+//! [`SceneError::Field`]s naming the table, the field and the value. [`SceneFile::to_toml`]
+//! writes a scene file back in the same schema.
+
+mod schema;
+mod validate;
 
 use std::path::{Path, PathBuf};
 
-use muscle::curves::LinearCurve;
-use muscle::params::{Bounds, TableReader};
+use muscle::curves::LinearCurveError;
 use muscle::stepping::ControlKind;
 use muscle::{ModelId, ModelOptions, ParamError, Registry};
 use rapier3d::dynamics::{MultibodyIndex, RigidBodyHandle, RigidBodyType};
@@ -75,9 +85,45 @@ use crate::waveform::Waveform;
 /// Why a scene could not be read, built or stepped. Messages name the scene file.
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    /// A field of the scene file is missing, unknown, of the wrong type or out of range.
+    /// The scene file cannot be read, or a field is out of range.
     #[error(transparent)]
     Field(#[from] ParamError),
+    /// The scene file is not valid TOML or does not follow the schema: a field that is unknown,
+    /// missing, of the wrong type, or belongs to another waveform than the table's.
+    #[error("{file}: {}: {}", schema_location(*.line, .path.as_deref()), .source.message())]
+    Schema {
+        /// The scene file.
+        file: PathBuf,
+        /// The line (from 1) the TOML deserializer points at, when it points at one.
+        line: Option<usize>,
+        /// The dotted path of the field or table there (`muscles[0].control`; empty for the
+        /// top level), or `None` when the file is not valid TOML.
+        path: Option<String>,
+        /// The deserializer's error (boxed: it is large).
+        #[source]
+        source: Box<toml::de::Error>,
+    },
+    /// The scene cannot be written as TOML (a path that is not UTF-8).
+    #[error("{scene}: cannot be written as TOML: {source}")]
+    Write {
+        /// The scene file.
+        scene: PathBuf,
+        /// The serializer's error.
+        #[source]
+        source: toml::ser::Error,
+    },
+    /// Two muscles of the scene file have the same name.
+    #[error("{scene}: [muscles[{first}]] and [muscles[{second}]] are both named `{name}`")]
+    DuplicateMuscle {
+        /// The scene file.
+        scene: PathBuf,
+        /// The name.
+        name: String,
+        /// The index of the first muscle of that name.
+        first: usize,
+        /// The index of the second.
+        second: usize,
+    },
     /// The URDF cannot be loaded.
     #[error("{scene}: {source}")]
     Skeleton {
@@ -127,12 +173,13 @@ pub enum SceneError {
         source: Box<ParamError>,
     },
     /// A CSV waveform file that cannot be used.
-    #[error("{file}: {message}")]
+    #[error("{file}: {source}")]
     Csv {
         /// The CSV file.
         file: PathBuf,
-        /// What is wrong.
-        message: String,
+        /// What is wrong with it.
+        #[source]
+        source: CsvWaveformError,
     },
     /// A muscle actuator error (bad path, stepping failure).
     #[error("{scene}: {source}")]
@@ -143,6 +190,69 @@ pub enum SceneError {
         #[source]
         source: ActuatorError,
     },
+}
+
+/// The location of a [`SceneError::Schema`] message: ``line 12, `muscles[0].control` ``.
+fn schema_location(line: Option<usize>, path: Option<&str>) -> String {
+    let line = line.map_or_else(String::new, |l| format!("line {l}"));
+    let path = match path {
+        None => "not valid TOML".to_string(),
+        Some("") => "top level".to_string(),
+        Some(p) => format!("`{p}`"),
+    };
+    if line.is_empty() {
+        path
+    } else {
+        format!("{line}, {path}")
+    }
+}
+
+/// Why a CSV waveform file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum CsvWaveformError {
+    /// The file cannot be opened.
+    #[error("cannot read: {0}")]
+    Io(#[source] std::io::Error),
+    /// The file cannot be read as CSV (a read error, rows of different lengths).
+    #[error("not valid CSV: {0}")]
+    Csv(#[source] csv::Error),
+    /// The header has no column of this name.
+    #[error("missing column `{0}`")]
+    MissingColumn(String),
+    /// The header names a column twice.
+    #[error("column `{column}` appears twice in the header (again as column {index})")]
+    DuplicateColumn {
+        /// The name.
+        column: String,
+        /// The index (from 0) of its second appearance.
+        index: usize,
+    },
+    /// A field that is not a number.
+    #[error("line {line}, column `{column}`: `{text}` is not a number ({source})")]
+    NotANumber {
+        /// The line of the record (from 1).
+        line: u64,
+        /// The column.
+        column: String,
+        /// The field's text.
+        text: String,
+        /// The parser's error.
+        #[source]
+        source: std::num::ParseFloatError,
+    },
+    /// A number that is NaN or infinite.
+    #[error("line {line}, column `{column}`: {value} is not a finite number")]
+    NotFinite {
+        /// The line of the record (from 1).
+        line: u64,
+        /// The column.
+        column: String,
+        /// The number.
+        value: f64,
+    },
+    /// The samples do not make a piecewise-linear curve (fewer than two, decreasing times).
+    #[error("the samples do not make a curve: {0}")]
+    Curve(#[source] LinearCurveError),
 }
 
 /// A muscle of a scene file.
@@ -256,266 +366,47 @@ impl SceneFile {
 
     /// [`SceneFile::load`] with the models of `registry`.
     pub fn load_in(path: impl AsRef<Path>, registry: &Registry) -> Result<Self, SceneError> {
-        let path = path.as_ref().to_path_buf();
-        let root = muscle::params::parse_toml(&muscle::params::read_text(&path)?, &path)?;
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let mut top = TableReader::new(&path, "", &root);
-        let description = top.string("description")?.to_string();
-        let urdf = dir.join(top.string("urdf")?);
-        let joint_model = match top.string("joint_model")? {
-            "impulse" => JointModel::Impulse,
-            "multibody" => JointModel::Multibody,
-            other => {
-                return Err(top
-                    .not_one_of("joint_model", other, &["impulse", "multibody"])
-                    .into());
+        let path = path.as_ref();
+        Self::parse_in(&muscle::params::read_text(path)?, path, registry)
+    }
+
+    /// Validates `text` as the contents of the scene file `path` (named in messages; its
+    /// directory is the one relative paths are resolved against, and a CSV waveform's file is
+    /// read); its muscles' models are those of `registry`.
+    pub fn parse_in(
+        text: &str,
+        path: impl Into<PathBuf>,
+        registry: &Registry,
+    ) -> Result<Self, SceneError> {
+        let path = path.into();
+        let raw: schema::RawScene = toml::from_str(text).map_err(|source| {
+            let span = source.span();
+            SceneError::Schema {
+                line: span
+                    .as_ref()
+                    .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1),
+                path: match span {
+                    Some(s) => schema::path_at(text, s),
+                    None => toml::de::DeTable::parse(text).ok().map(|_| String::new()),
+                },
+                file: path.clone(),
+                source: Box::new(source),
             }
-        };
-        let fixed_root = top.boolean("fixed_root")?;
-        let gravity_m_per_s2 = top.vector3("gravity_m_per_s2", Bounds::Finite)?;
-        let time_step_s = top.number("time_step_s", Bounds::Within(1e-6, 0.1))?;
-        let duration_s = top.number("duration_s", Bounds::Positive)?;
-        let solver_iterations =
-            top.number("solver_iterations", Bounds::Within(1.0, 100.0))? as usize;
-        let mut muscles = Vec::new();
-        for mut m in top.tables("muscles")? {
-            muscles.push(read_muscle(&mut m, &dir, registry)?);
-            m.finish()?;
-        }
-        let mut drivers = Vec::new();
-        if top.contains("drivers") {
-            for mut d in top.tables("drivers")? {
-                let target = if d.contains("joint") {
-                    DriverTarget::Joint(d.string("joint")?.to_string())
-                } else {
-                    let link = d.string("body")?.to_string();
-                    let rotation = match d.string("motion")? {
-                        "translation" => false,
-                        "rotation" => true,
-                        other => {
-                            return Err(d
-                                .not_one_of("motion", other, &["translation", "rotation"])
-                                .into());
-                        }
-                    };
-                    let axis = d.vector3("axis", Bounds::Finite)?;
-                    let norm = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
-                    if norm < 1e-12 {
-                        return Err(d
-                            .out_of_range("axis", norm, "axes of non-zero length")
-                            .into());
-                    }
-                    DriverTarget::Body {
-                        link,
-                        rotation,
-                        axis: axis.map(|a| a / norm),
-                    }
-                };
-                let waveform = read_waveform(&mut d, &dir)?;
-                d.finish()?;
-                drivers.push(DriverSpec { target, waveform });
-            }
-        }
-        let mut initial_joints = Vec::new();
-        if top.contains("initial_joints") {
-            for mut j in top.tables("initial_joints")? {
-                initial_joints.push(InitialJoint {
-                    joint: j.string("joint")?.to_string(),
-                    position: j.number("position", Bounds::Finite)?,
-                    velocity: j.number("velocity", Bounds::Finite)?,
-                });
-                j.finish()?;
-            }
-        }
-        let mut p = top.table("probes")?;
-        let probes = ProbeSpec {
-            bodies: p.strings("bodies")?.into_iter().map(String::from).collect(),
-            joints: p.strings("joints")?.into_iter().map(String::from).collect(),
-            muscles: p
-                .strings("muscles")?
-                .into_iter()
-                .map(String::from)
-                .collect(),
-            every: p.number("every", Bounds::Within(1.0, 1e9))? as usize,
-        };
-        p.finish()?;
-        top.finish()?;
-        Ok(Self {
-            path,
-            description,
-            urdf,
-            joint_model,
-            fixed_root,
-            gravity_m_per_s2,
-            time_step_s,
-            duration_s,
-            solver_iterations,
-            muscles,
-            drivers,
-            initial_joints,
-            probes,
+        })?;
+        validate::scene_file(raw, path, registry)
+    }
+
+    /// The scene file as TOML, in the schema [`SceneFile::load`] reads: a curve (a
+    /// `piecewise_linear` or `csv` waveform) is written as a `piecewise_linear` waveform of its
+    /// samples, and paths as they are held. Loading resolves relative paths against the
+    /// directory of the file read, so write absolute paths, or paths relative to where the
+    /// text will be saved.
+    pub fn to_toml(&self) -> Result<String, SceneError> {
+        toml::to_string(&validate::raw_scene(self)).map_err(|source| SceneError::Write {
+            scene: self.path.clone(),
+            source,
         })
     }
-}
-
-fn read_muscle(
-    m: &mut TableReader<'_>,
-    dir: &Path,
-    registry: &Registry,
-) -> Result<MuscleSpec, SceneError> {
-    let name = m.string("name")?.to_string();
-    let model_name = m.string("model")?;
-    let model = registry
-        .get(model_name)
-        .ok_or_else(|| m.not_one_of("model", model_name, &registry.names()))?;
-    let parameters = dir.join(m.string("parameters")?);
-    let mut path = Vec::new();
-    for mut point in m.tables("path")? {
-        let link = point.string("link")?.to_string();
-        let local = point.vector3("point_m", Bounds::Finite)?;
-        point.finish()?;
-        path.push((link, local));
-    }
-    let mut c = m.table("control")?;
-    let control_kind = match c.string("kind")? {
-        "activation" => ControlKind::Activation,
-        "excitation" => ControlKind::Excitation,
-        other => {
-            return Err(c
-                .not_one_of("kind", other, &["activation", "excitation"])
-                .into());
-        }
-    };
-    let control = read_waveform(&mut c, dir)?;
-    let (low, high) = control.range();
-    if low < 0.0 || high > 1.0 {
-        return Err(c
-            .out_of_range(
-                "waveform",
-                if low < 0.0 { low } else { high },
-                "controls within [0, 1]",
-            )
-            .into());
-    }
-    c.finish()?;
-    Ok(MuscleSpec {
-        name,
-        model,
-        parameters,
-        path,
-        control_kind,
-        control,
-    })
-}
-
-fn read_waveform(t: &mut TableReader<'_>, dir: &Path) -> Result<Waveform, SceneError> {
-    Ok(match t.string("waveform")? {
-        "hold" => Waveform::Hold {
-            value: t.number("value", Bounds::Finite)?,
-        },
-        "ramp" => {
-            let from = t.number("from", Bounds::Finite)?;
-            let to = t.number("to", Bounds::Finite)?;
-            let start_s = t.number("start_s", Bounds::Finite)?;
-            let end_s = t.number("end_s", Bounds::Finite)?;
-            if end_s <= start_s {
-                return Err(t
-                    .out_of_range("end_s", end_s, format!("times after start_s = {start_s}"))
-                    .into());
-            }
-            Waveform::Ramp {
-                from,
-                to,
-                start_s,
-                end_s,
-            }
-        }
-        "sine" => Waveform::Sine {
-            offset: t.number("offset", Bounds::Finite)?,
-            amplitude: t.number("amplitude", Bounds::Finite)?,
-            frequency_hz: t.number("frequency_hz", Bounds::NonNegative)?,
-            start_s: t.number("start_s", Bounds::Finite)?,
-        },
-        "piecewise_linear" => {
-            let time = t.numbers("time_s", Bounds::Finite)?;
-            let value = t.numbers("value", Bounds::Finite)?;
-            if time.len() != value.len() || time.len() < 2 {
-                return Err(t
-                    .length_error(
-                        "value",
-                        value.len(),
-                        format!("{} (as `time_s`, at least 2)", time.len()),
-                    )
-                    .into());
-            }
-            if let Some(i) = (1..time.len()).find(|&i| time[i] < time[i - 1]) {
-                return Err(t
-                    .out_of_range(&format!("time_s[{i}]"), time[i], "non-decreasing times")
-                    .into());
-            }
-            Waveform::PiecewiseLinear(
-                LinearCurve::new(time, value)
-                    .map_err(|e| t.out_of_range("time_s", f64::NAN, e.to_string()))?,
-            )
-        }
-        "csv" => {
-            let file = dir.join(t.string("file")?);
-            let column = t.string("column")?;
-            Waveform::PiecewiseLinear(read_csv_waveform(&file, column)?)
-        }
-        other => {
-            return Err(t
-                .not_one_of(
-                    "waveform",
-                    other,
-                    &["hold", "ramp", "sine", "piecewise_linear", "csv"],
-                )
-                .into());
-        }
-    })
-}
-
-/// Reads the `time_s` column and `column` of a CSV file as a piecewise-linear curve.
-fn read_csv_waveform(file: &Path, column: &str) -> Result<LinearCurve, SceneError> {
-    let csv_error = |message: String| SceneError::Csv {
-        file: file.to_path_buf(),
-        message,
-    };
-    let text = std::fs::read_to_string(file).map_err(|e| csv_error(format!("cannot read: {e}")))?;
-    let mut lines = text.lines().enumerate();
-    let header: Vec<&str> = lines
-        .next()
-        .map(|(_, l)| l.split(',').map(str::trim).collect())
-        .unwrap_or_default();
-    let index = |name: &str| {
-        header
-            .iter()
-            .position(|h| *h == name)
-            .ok_or_else(|| csv_error(format!("missing column `{name}`")))
-    };
-    let (ti, vi) = (index("time_s")?, index(column)?);
-    let (mut time, mut value) = (Vec::new(), Vec::new());
-    for (n, line) in lines {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        let parse = |i: usize, name: &str| {
-            fields
-                .get(i)
-                .and_then(|f| f.parse::<f64>().ok())
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    csv_error(format!(
-                        "line {}, column `{name}`: not a finite number",
-                        n + 1
-                    ))
-                })
-        };
-        time.push(parse(ti, "time_s")?);
-        value.push(parse(vi, column)?);
-    }
-    LinearCurve::new(time, value).map_err(|e| csv_error(e.to_string()))
 }
 
 /// Poses the links for the scene's initial joint coordinates and gives them the velocities of
@@ -882,7 +773,7 @@ impl Scene {
             drivers.push(driver);
         }
         let mut muscles = MuscleSet::new();
-        let mut muscle_handles = Vec::new();
+        let mut muscle_handles: Vec<(String, MuscleHandle)> = Vec::new();
         for m in &file.muscles {
             let mut points = Vec::new();
             for (i, (link_name, local)) in m.path.iter().enumerate() {
