@@ -216,7 +216,10 @@ fn run(out: &Path, scope: Scope) -> Result<Outcome, Box<dyn Error>> {
         &ModelOptions::default(),
     )?;
     scene.initialize_muscles()?;
-    let soleus = scene.muscle("soleus").ok_or("the scene has its muscle")?;
+    let soleus = scene
+        .handles()
+        .muscle("soleus")
+        .ok_or("the scene has its muscle")?;
     let mut scene_peak_force_n = 0.0_f64;
     while scene.steps_taken() < scene.total_steps() {
         scene.step()?;

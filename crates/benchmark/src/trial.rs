@@ -323,6 +323,7 @@ pub fn run_trial_observed(
 
 fn sample(scene: &Scene, spec: &TrialSpec) -> [f64; 7] {
     let actuator = scene
+        .handles()
         .muscle(MUSCLE)
         .and_then(|h| scene.muscles().get(h))
         .expect("the trial scene has its muscle");

@@ -124,7 +124,7 @@ fn load(file: &Path) -> Result<Model, MomentArmsError> {
                 .muscles
                 .iter()
                 .filter_map(|m| {
-                    let actuator = scene.muscles().get(scene.muscle(&m.name)?)?;
+                    let actuator = scene.muscles().get(scene.handles().muscle(&m.name)?)?;
                     Some((m.name.clone(), actuator.path().clone()))
                 })
                 .collect();

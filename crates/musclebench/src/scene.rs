@@ -72,6 +72,7 @@ pub fn run_scene(
     let mut muscles: Vec<(String, Table)> = Vec::new();
     for name in &probes.muscles {
         let handle = scene
+            .handles()
             .muscle(name)
             .expect("checked when the scene was built");
         let model = scene.muscles().get(handle).expect("in the set").model();
@@ -186,6 +187,7 @@ fn record_probes(
     let t = scene.time_s();
     for (name, table) in muscles.iter_mut() {
         let handle = scene
+            .handles()
             .muscle(name)
             .expect("checked when the scene was built");
         let actuator = scene.muscles().get(handle).expect("in the set");

@@ -95,7 +95,7 @@ pub use moment_arm::{BodyPoses, JointTree, MomentArmError, PathMomentArm};
 pub use path::{
     BodyMotion, MIN_SEGMENT_LENGTH_M, MovingTerm, MusclePath, PathKinematics, PathPoint, PointKind,
 };
-pub use scene::{Scene, SceneError, SceneFile};
+pub use scene::{Scene, SceneError, SceneFile, SceneHandles};
 pub use set::{BodyDriver, MuscleHandle, MuscleSet, SubStepping};
 pub use waveform::Waveform;
 

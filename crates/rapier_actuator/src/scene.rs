@@ -1,6 +1,6 @@
 //! Scene files: a URDF skeleton, muscles along paths on its links, what drives them, and what
 //! to record; read and validated ([`SceneFile::load`]), then built into a Rapier world
-//! ([`Scene::build`]) and stepped.
+//! ([`Scene::build`]), whose handles are named in [`SceneHandles`], and stepped.
 //!
 //! The schema (TOML; paths are relative to the scene file; every field is required unless
 //! marked optional, and unknown fields are errors in every table):
@@ -79,7 +79,9 @@ use crate::convert::{PoseF64, pose_to_f64};
 use crate::error::ActuatorError;
 use crate::path::{BodyMotion, MusclePath, PathPoint};
 use crate::set::{MuscleHandle, MuscleSet};
-use crate::skeleton::{JointKind, JointModel, Skeleton, SkeletonError, SkeletonJoint, compose};
+use crate::skeleton::{
+    JointHandle, JointKind, JointModel, Skeleton, SkeletonError, SkeletonJoint, compose,
+};
 use crate::waveform::Waveform;
 
 /// Why a scene could not be read, built or stepped. Messages name the scene file.
@@ -665,6 +667,79 @@ impl Driver {
     }
 }
 
+/// The handles of a built scene by name: its muscles in the [`MuscleSet`] (in file order),
+/// its links' rigid bodies and its URDF joints' Rapier joints (in URDF order), in the
+/// [`Scene::world`]'s sets.
+///
+/// ```
+/// use muscle::ModelOptions;
+/// use rapier_actuator::skeleton::JointHandle;
+/// use rapier_actuator::{Scene, SceneFile};
+///
+/// let file = SceneFile::load(concat!(
+///     env!("CARGO_MANIFEST_DIR"),
+///     "/../../scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml"
+/// ))?;
+/// let scene = Scene::build(file, &ModelOptions::default())?;
+/// let handles = scene.handles();
+/// // The muscle, in the scene's muscle set.
+/// let soleus = handles.muscle("soleus").ok_or("no soleus")?;
+/// assert_eq!(scene.muscles()[soleus].name(), "soleus");
+/// // The carriage's rigid body, in the world's bodies: the driver holds it kinematic.
+/// let carriage = handles.link("carriage").ok_or("no carriage")?;
+/// assert!(scene.world.bodies[carriage].is_kinematic());
+/// // The slide joint, an impulse joint between the ground and the carriage.
+/// let Some(JointHandle::Impulse(slide)) = handles.joint("slide") else {
+///     return Err("the slide is an impulse joint".into());
+/// };
+/// let joint = scene.world.impulse_joints.get(slide).ok_or("no slide joint")?;
+/// assert_eq!(joint.body2(), carriage);
+/// assert_eq!(Some(joint.body1()), handles.link("ground"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct SceneHandles {
+    muscles: Vec<(String, MuscleHandle)>,
+    links: Vec<(String, RigidBodyHandle)>,
+    joints: Vec<(String, JointHandle)>,
+}
+
+impl SceneHandles {
+    /// The handle of the muscle called `name`.
+    pub fn muscle(&self, name: &str) -> Option<MuscleHandle> {
+        find(&self.muscles, name)
+    }
+
+    /// The rigid body of the link called `name`.
+    pub fn link(&self, name: &str) -> Option<RigidBodyHandle> {
+        find(&self.links, name)
+    }
+
+    /// The Rapier joint of the URDF joint called `name`.
+    pub fn joint(&self, name: &str) -> Option<JointHandle> {
+        find(&self.joints, name)
+    }
+
+    /// The muscles' names and handles, in file order.
+    pub fn muscles(&self) -> &[(String, MuscleHandle)] {
+        &self.muscles
+    }
+
+    /// The links' names and rigid bodies, in URDF order.
+    pub fn links(&self) -> &[(String, RigidBodyHandle)] {
+        &self.links
+    }
+
+    /// The URDF joints' names and Rapier joints, in URDF order.
+    pub fn joints(&self) -> &[(String, JointHandle)] {
+        &self.joints
+    }
+}
+
+fn find<H: Copy>(named: &[(String, H)], name: &str) -> Option<H> {
+    named.iter().find(|(n, _)| n == name).map(|(_, h)| *h)
+}
+
 /// A scene built into a Rapier world, ready to step.
 pub struct Scene {
     file: SceneFile,
@@ -672,13 +747,14 @@ pub struct Scene {
     pub world: PhysicsWorld,
     skeleton: Skeleton,
     muscles: MuscleSet,
-    muscle_handles: Vec<(String, MuscleHandle)>,
+    handles: SceneHandles,
     step: usize,
 }
 
 impl Scene {
     /// Loads the URDF, builds every muscle's model from its parameter file, checks every name,
-    /// and places driven links at their start poses.
+    /// and places driven links at their start poses; [`Scene::handles`] then names every
+    /// muscle, link and joint handle.
     pub fn build(file: SceneFile, options: &ModelOptions) -> Result<Self, SceneError> {
         let scene = file.path.clone();
         let mut world = PhysicsWorld::new();
@@ -833,12 +909,17 @@ impl Scene {
             let child = driver.child;
             muscles.drive(child, move |time_s| driver.motion(time_s));
         }
+        let handles = SceneHandles {
+            muscles: muscle_handles,
+            links: skeleton.links().to_vec(),
+            joints: skeleton.joint_handles().to_vec(),
+        };
         let mut built = Self {
             file,
             world,
             skeleton,
             muscles,
-            muscle_handles,
+            handles,
             step: 0,
         };
         let (bodies, colliders) = (&mut built.world.bodies, &built.world.colliders);
@@ -864,12 +945,9 @@ impl Scene {
         &self.muscles
     }
 
-    /// The handle of the muscle called `name`.
-    pub fn muscle(&self, name: &str) -> Option<MuscleHandle> {
-        self.muscle_handles
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, h)| *h)
+    /// The handles of the scene's muscles, links and joints by name.
+    pub fn handles(&self) -> &SceneHandles {
+        &self.handles
     }
 
     /// Number of rigid steps taken.

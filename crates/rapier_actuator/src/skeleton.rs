@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use rapier3d::dynamics::{
-    ImpulseJointSet, MultibodyJointSet, RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
+    ImpulseJointHandle, ImpulseJointSet, MultibodyJointHandle, MultibodyJointSet, RigidBodyBuilder,
+    RigidBodyHandle, RigidBodySet,
 };
 use rapier3d::geometry::ColliderSet;
 use rapier3d::math::glamx::glam::{DQuat, DVec3, EulerRot};
@@ -19,6 +20,15 @@ pub enum JointModel {
     Impulse,
     /// Multibody joints: reduced coordinates.
     Multibody,
+}
+
+/// The Rapier joint that a URDF joint became.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointHandle {
+    /// An impulse joint ([`JointModel::Impulse`]), in the `ImpulseJointSet`.
+    Impulse(ImpulseJointHandle),
+    /// A multibody joint ([`JointModel::Multibody`]), in the `MultibodyJointSet`.
+    Multibody(MultibodyJointHandle),
 }
 
 /// The type of a URDF joint, as far as drivers and probes need it.
@@ -111,6 +121,8 @@ pub enum SkeletonError {
 pub struct Skeleton {
     links: Vec<(String, RigidBodyHandle)>,
     joints: Vec<SkeletonJoint>,
+    /// The Rapier joints, by URDF joint name, in URDF order.
+    joint_handles: Vec<(String, JointHandle)>,
 }
 
 impl Skeleton {
@@ -137,23 +149,43 @@ impl Skeleton {
                 message: format!("{e:#}").replace('\n', " "),
             })?;
         let link_indices: Vec<usize> = robot.links.iter().map(|l| l.urdf_link_index).collect();
-        let handles = match joint_model {
+        // The Rapier joints by index of their URDF joint.
+        let joint_indices: Vec<usize> = robot.joints.iter().map(|j| j.urdf_joint_index).collect();
+        let (handles, joint_handles): (_, Vec<Option<JointHandle>>) = match joint_model {
             JointModel::Impulse => {
-                robot
-                    .insert_using_impulse_joints(bodies, colliders, impulse_joints)
-                    .links
+                let inserted = robot.insert_using_impulse_joints(bodies, colliders, impulse_joints);
+                let joints = inserted
+                    .joints
+                    .iter()
+                    .map(|j| Some(JointHandle::Impulse(j.joint)))
+                    .collect();
+                (inserted.links, joints)
             }
             JointModel::Multibody => {
-                robot
-                    .insert_using_multibody_joints(
-                        bodies,
-                        colliders,
-                        multibody_joints,
-                        UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-                    )
-                    .links
+                let inserted = robot.insert_using_multibody_joints(
+                    bodies,
+                    colliders,
+                    multibody_joints,
+                    UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+                );
+                let joints = inserted
+                    .joints
+                    .iter()
+                    .map(|j| j.joint.map(JointHandle::Multibody))
+                    .collect();
+                (inserted.links, joints)
             }
         };
+        let mut joint_handles: Vec<(usize, JointHandle)> = joint_indices
+            .iter()
+            .zip(joint_handles)
+            .filter_map(|(&i, h)| Some((i, h?)))
+            .collect();
+        joint_handles.sort_by_key(|(i, _)| *i);
+        let joint_handles = joint_handles
+            .into_iter()
+            .map(|(i, h)| (raw.joints[i].name.clone(), h))
+            .collect();
         let links = link_indices
             .iter()
             .zip(&handles)
@@ -191,7 +223,11 @@ impl Skeleton {
                 }
             })
             .collect();
-        Ok(Self { links, joints })
+        Ok(Self {
+            links,
+            joints,
+            joint_handles,
+        })
     }
 
     /// The body of the link called `name`.
@@ -212,5 +248,11 @@ impl Skeleton {
     /// The joints, in URDF order.
     pub fn joints(&self) -> &[SkeletonJoint] {
         &self.joints
+    }
+
+    /// The Rapier joints by URDF joint name, in URDF order (a URDF joint that Rapier could not
+    /// insert as a multibody joint, closing a loop, has none).
+    pub fn joint_handles(&self) -> &[(String, JointHandle)] {
+        &self.joint_handles
     }
 }

@@ -1,18 +1,18 @@
 //! The scene file's schema: unknown, stray, missing and mistyped fields are errors naming the
 //! file, the line and the field; a scene file written by `SceneFile::to_toml` reads back equal;
-//! duplicate muscle names and bad CSV waveforms are errors.
+//! duplicate muscle names and bad CSV waveforms are errors; a built scene names its handles.
 
 use std::error::Error as _;
 use std::path::{Path, PathBuf};
 
 use muscle::curves::LinearCurve;
 use muscle::stepping::ControlKind;
-use muscle::{ModelId, Registry};
+use muscle::{ModelId, ModelOptions, Registry};
 use rapier_actuator::scene::{
     CsvWaveformError, DriverSpec, DriverTarget, InitialJoint, MuscleSpec, ProbeSpec,
 };
-use rapier_actuator::skeleton::JointModel;
-use rapier_actuator::{SceneError, SceneFile, Waveform};
+use rapier_actuator::skeleton::{JointHandle, JointModel};
+use rapier_actuator::{Scene, SceneError, SceneFile, Waveform};
 
 /// The MAT_156 benchmark rig scene.
 const SCENE: &str = concat!(
@@ -461,4 +461,46 @@ fn scene_with_missing(dir: &Path) -> Result<SceneFile, SceneError> {
         "waveform = \"csv\"\nfile = \"control.csv\"\ncolumn = \"excitation\"",
     );
     SceneFile::parse_in(&text, dir.join("scene.toml"), &Registry::builtin())
+}
+
+#[test]
+fn a_built_scene_names_its_handles() {
+    for model in [JointModel::Impulse, JointModel::Multibody] {
+        let mut file = SceneFile::load(SCENE).unwrap();
+        file.joint_model = model;
+        file.drivers.clear();
+        let scene = Scene::build(file, &ModelOptions::default()).unwrap();
+        let handles = scene.handles();
+        // The links, as the skeleton has them, and each a body of the world.
+        assert_eq!(handles.links(), scene.skeleton().links());
+        let names: Vec<&str> = handles.links().iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["ground", "carriage"]);
+        let ground = handles.link("ground").unwrap();
+        let carriage = handles.link("carriage").unwrap();
+        assert!(scene.world.bodies[ground].is_fixed());
+        assert!(scene.world.bodies[carriage].is_dynamic());
+        // The slide joint connects them, in the set of the joint model.
+        assert_eq!(handles.joints().len(), 1);
+        let bodies = match (model, handles.joint("slide").unwrap()) {
+            (JointModel::Impulse, JointHandle::Impulse(h)) => {
+                let joint = scene.world.impulse_joints.get(h).unwrap();
+                (joint.body1(), joint.body2())
+            }
+            (JointModel::Multibody, JointHandle::Multibody(h)) => {
+                let (multibody, link) = scene.world.multibody_joints.get(h).unwrap();
+                let link = multibody.link(link).unwrap();
+                let parent = multibody.link(link.parent_id().unwrap()).unwrap();
+                (parent.rigid_body_handle(), link.rigid_body_handle())
+            }
+            (model, handle) => panic!("{model:?} joints gave {handle:?}"),
+        };
+        assert_eq!(bodies, (ground, carriage));
+        // The muscle, in the muscle set.
+        let soleus = handles.muscle("soleus").unwrap();
+        assert_eq!(scene.muscles()[soleus].name(), "soleus");
+        assert_eq!(handles.muscles().len(), 1);
+        assert_eq!(handles.muscle("gastrocnemius"), None);
+        assert_eq!(handles.link("wheel"), None);
+        assert_eq!(handles.joint("hinge"), None);
+    }
 }
