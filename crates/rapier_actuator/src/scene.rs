@@ -36,6 +36,7 @@
 //! end_s = 3.38
 //! # ... or of a link as a whole, from its start pose (instead of `joint`):
 //! # body = "carriage", motion = "translation" (m) or "rotation" (rad), axis = [1.0, 0.0, 0.0]
+//! # (with joint_model = "multibody" only the root link of a multibody can be driven)
 //!
 //! [[initial_joints]]               # optional: start away from the URDF's zero pose
 //! joint = "slide"                  # any prismatic or revolute joint (either joint model)
@@ -154,6 +155,21 @@ pub enum SceneError {
         context: String,
         /// What is wrong.
         problem: String,
+    },
+    /// A driver of a link that the joint model cannot move kinematically: with multibody
+    /// joints, a link that is not the root of its multibody.
+    #[error(
+        "{scene}: {context}: link `{link}` is a link of a multibody, not its root: Rapier needs \
+         it dynamic, so it cannot be driven kinematically (drive it with joint_model = \
+         \"impulse\", or drive the multibody's root)"
+    )]
+    NotDrivable {
+        /// The scene file.
+        scene: PathBuf,
+        /// The driver (`driver of joint `slide``).
+        context: String,
+        /// The driven link.
+        link: String,
     },
     /// A probe naming a muscle the scene does not define.
     #[error("{scene}: [probes] muscles: no muscle `{muscle}` in the scene")]
@@ -836,6 +852,21 @@ impl Scene {
                     (joint, pose_to_f64(world.bodies[body].position()), body)
                 }
             };
+            // Rapier requires every multibody link but the root (link 0) to be dynamic.
+            if world
+                .multibody_joints
+                .rigid_body_link(child)
+                .is_some_and(|link| link.id != 0)
+            {
+                return Err(SceneError::NotDrivable {
+                    scene: scene.clone(),
+                    context: match &d.target {
+                        DriverTarget::Joint(name) => format!("driver of joint `{name}`"),
+                        DriverTarget::Body { link, .. } => format!("driver of body `{link}`"),
+                    },
+                    link: joint.child.clone(),
+                });
+            }
             let driver = Driver {
                 joint,
                 parent_pose,

@@ -1,6 +1,7 @@
 //! The scene file's schema: unknown, stray, missing and mistyped fields are errors naming the
 //! file, the line and the field; a scene file written by `SceneFile::to_toml` reads back equal;
-//! duplicate muscle names and bad CSV waveforms are errors; a built scene names its handles.
+//! duplicate muscle names, bad CSV waveforms and drivers of multibody links are errors; a built
+//! scene names its handles.
 
 use std::error::Error as _;
 use std::path::{Path, PathBuf};
@@ -461,6 +462,49 @@ fn scene_with_missing(dir: &Path) -> Result<SceneFile, SceneError> {
         "waveform = \"csv\"\nfile = \"control.csv\"\ncolumn = \"excitation\"",
     );
     SceneFile::parse_in(&text, dir.join("scene.toml"), &Registry::builtin())
+}
+
+/// The rig scene with multibody joints.
+fn multibody_rig() -> SceneFile {
+    let mut file = SceneFile::load(SCENE).unwrap();
+    file.joint_model = JointModel::Multibody;
+    file
+}
+
+#[test]
+fn drivers_of_multibody_links_are_rejected_at_build() {
+    // Rapier needs every multibody link but the root dynamic; a driver would make the carriage
+    // kinematic (and Rapier panicked in its first step).
+    let file = multibody_rig();
+    let message = Scene::build(file, &ModelOptions::default())
+        .err()
+        .expect("a joint driver of a multibody link is rejected")
+        .to_string();
+    assert!(
+        message.starts_with(SCENE)
+            && message.contains(
+                "driver of joint `slide`: link `carriage` is a link of a multibody, not its root"
+            )
+            && message.contains("joint_model = \"impulse\""),
+        "{message}"
+    );
+    let mut file = multibody_rig();
+    file.drivers[0].target = DriverTarget::Body {
+        link: "carriage".to_string(),
+        rotation: false,
+        axis: [1.0, 0.0, 0.0],
+    };
+    let error = Scene::build(file, &ModelOptions::default())
+        .err()
+        .expect("a body driver of a multibody link is rejected");
+    assert!(
+        matches!(&error, SceneError::NotDrivable { context, link, .. } if context == "driver of body `carriage`" && link == "carriage"),
+        "{error}"
+    );
+    // With impulse joints the same scene builds and steps.
+    let mut scene =
+        Scene::build(SceneFile::load(SCENE).unwrap(), &ModelOptions::default()).unwrap();
+    scene.step().unwrap();
 }
 
 #[test]
