@@ -264,8 +264,12 @@ fn error_line(error: &(dyn std::error::Error + 'static)) -> String {
     let mut line = muscle::params::one_line(&error.to_string());
     let mut source = error.source();
     while let Some(cause) = source {
-        let text = muscle::params::one_line(&cause.to_string());
-        if !line.contains(&text) {
+        let full = cause.to_string();
+        let text = muscle::params::one_line(&full);
+        // A cause that quotes the file above its message (a TOML error) is already told when
+        // its last line is.
+        let last = full.lines().map(str::trim).rfind(|l| !l.is_empty());
+        if !line.contains(&text) && !last.is_some_and(|last| line.contains(last)) {
             line.push_str(": ");
             line.push_str(&text);
         }
