@@ -149,6 +149,52 @@ impl Trajectory {
     }
 }
 
+/// The most steps a run may take: about a day's work on one core at a microsecond per model
+/// step (a VEXAT step takes about that; MAT_156 less). More is refused as a run that would not
+/// finish.
+pub const MAX_RUN_STEPS: f64 = 1e11;
+
+/// Steps above which a run is legal but unusual (minutes to hours of work): callers warn.
+pub const MANY_RUN_STEPS: f64 = 1e8;
+
+/// What a run of `steps` steps of `dt_s` over `span_s` seconds (of `what`, e.g. `the input
+/// record`) amounts to: an error when no step fits in the span or when there are more than
+/// [`MAX_RUN_STEPS`], a warning (`Ok(Some(..))`) above [`MANY_RUN_STEPS`] or for a step below
+/// 1 µs.
+///
+/// ```
+/// use muscle::stepping::check_run_length;
+/// assert_eq!(check_run_length(1e-4, 13.38, "the record"), Ok(None));
+/// assert!(check_run_length(1e-4, 1e300, "the record").is_err()); // endless
+/// assert!(check_run_length(1.0, 0.5, "the record").is_err()); // no step at all
+/// assert!(check_run_length(1e-7, 100.0, "the record").unwrap().is_some()); // 1e9 steps
+/// ```
+pub fn check_run_length(dt_s: f64, span_s: f64, what: &str) -> Result<Option<String>, String> {
+    let steps = span_s / dt_s;
+    if !(steps >= 1.0 - 1e-9) {
+        return Err(format!(
+            "a time step of {dt_s} s is longer than {what} ({span_s} s): no step would be taken"
+        ));
+    }
+    if !(steps <= MAX_RUN_STEPS) {
+        return Err(format!(
+            "{steps:.3e} steps of {dt_s} s over {what} ({span_s} s): more than {MAX_RUN_STEPS:e}, \
+             a run that would not finish in a day on one core"
+        ));
+    }
+    if steps > MANY_RUN_STEPS {
+        return Ok(Some(format!(
+            "{steps:.3e} steps of {dt_s} s over {what} ({span_s} s): expect a long run"
+        )));
+    }
+    if dt_s < 1e-6 {
+        return Ok(Some(format!(
+            "a time step of {dt_s} s is below 1 µs, far finer than any model's reference step"
+        )));
+    }
+    Ok(None)
+}
+
 /// The fixed step and output interval of a reference run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceStepping {
@@ -187,6 +233,13 @@ impl ReferenceStepping {
     /// Steps between records.
     pub fn output_every(&self) -> usize {
         self.output_every
+    }
+
+    /// [`check_run_length`] for a run over `trajectory`.
+    pub fn check_run(&self, trajectory: &Trajectory) -> Result<Option<String>, TrajectoryError> {
+        let span = trajectory.end_time_s() - trajectory.start_time_s();
+        check_run_length(self.dt_s, span, "the input record")
+            .map_err(|reason| TrajectoryError::Stepping { reason })
     }
 
     /// Index of the last step of a run over `trajectory`: the last `n` with

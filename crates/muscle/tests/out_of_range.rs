@@ -65,11 +65,14 @@ fn mat156_reports_each_curve_it_leaves() {
             length / l_ref
         );
     }
-    // A rigid tendon of 0.05 m on a 0.04 m path: λ < 0.
+    // A rigid tendon of 0.05 m: no start on a 0.04 m path, and a path that shortens from
+    // 0.06 m to 0.04 m gives λ < 0.
     let mut params = params;
     params.rigid_tendon_length_m = 0.05;
     let mut model = Mat156::new(params);
-    model.initialize(&input(0.04, 0.0)).unwrap();
+    assert!(model.initialize(&input(0.04, 0.0)).is_err());
+    model.initialize(&input(0.06, 0.0)).unwrap();
+    model.step(&input(0.04, -0.02 / 1e-4), 1e-4).unwrap();
     assert_eq!(model.out_of_range(), Some(OutOfRange::TendonLongerThanPath));
 }
 

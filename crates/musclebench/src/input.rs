@@ -2,7 +2,7 @@
 //!
 //! The file is CSV with a header row. It must have the columns `time_s` and `path_length_m` and
 //! exactly one of `activation` (used as the activation directly) or `excitation` (passed through
-//! the model's activation dynamics); other columns are ignored. Times strictly increase, path
+//! the model's activation dynamics), each once; other columns are ignored. Times strictly increase, path
 //! lengths are positive, controls lie in `[0, 1]`, every value is a finite number, and there are
 //! at least two rows.
 
@@ -55,6 +55,14 @@ pub enum InputError {
         column: &'static str,
         /// The header as found.
         header: String,
+    },
+    /// A column that the input is read from appears twice in the header.
+    #[error("{file}: the header has column `{column}` twice; which one is meant?")]
+    DuplicateColumn {
+        /// The file.
+        file: PathBuf,
+        /// The column.
+        column: &'static str,
     },
     /// Both `activation` and `excitation` are present.
     #[error(
@@ -112,6 +120,14 @@ pub fn read_input(path: &Path) -> Result<Trajectory, InputError> {
         .trim(csv::Trim::All)
         .from_reader(opened);
     let header = reader.headers().map_err(csv_error)?.clone();
+    for name in ["time_s", "path_length_m", "activation", "excitation"] {
+        if header.iter().filter(|h| *h == name).count() > 1 {
+            return Err(InputError::DuplicateColumn {
+                file,
+                column: name,
+            });
+        }
+    }
     let find = |name: &str| header.iter().position(|h| h == name);
     let missing = |column| InputError::MissingColumn {
         file: file.clone(),

@@ -161,8 +161,8 @@ enum Command {
         /// Last value of the coordinate, rad (within ±2π).
         #[arg(long, allow_hyphen_values = true, value_parser = musclebench::options::number_within(-std::f64::consts::TAU, std::f64::consts::TAU))]
         to: f64,
-        /// Number of evenly spaced values, 2 to 100000.
-        #[arg(long, default_value_t = 50, value_parser = musclebench::options::count_within(2, 100_000))]
+        /// Number of evenly spaced values, 1 (`--from` alone) to 100000.
+        #[arg(long, default_value_t = 50, value_parser = musclebench::options::count_within(1, 100_000))]
         steps: usize,
         /// Every other coordinate at 0 instead of at the scene's initial pose.
         #[arg(long)]
@@ -400,6 +400,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 resample,
                 model_options: ModelOptions { initialization },
             })?;
+            if let Some(warning) = &summary.warning {
+                eprintln!("warning: {warning}");
+            }
             let peak = summary.peak_force.map_or_else(
                 || "no force computed".to_string(),
                 |(f, t)| format!("peak force {f:.6} N at t = {t:.4} s"),
@@ -455,6 +458,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let options = ModelOptions {
                 initialization: initialization(init),
             };
+            // Unusual but legal settings, before the run (errors come from run_scene).
+            if let Ok(scene) = rapier_actuator::SceneFile::load(&file) {
+                for warning in scene.warnings() {
+                    eprintln!("warning: {}: {warning}", file.display());
+                }
+            }
             let summary = run_scene(&file, &out, &options, record.as_deref(), |_, _| {})?;
             for (muscle, v) in &summary.validity {
                 eprintln!(

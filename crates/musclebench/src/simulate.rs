@@ -43,6 +43,8 @@ pub struct SimulateSummary {
     pub rows: usize,
     /// Largest force computed, N, and its time, s (`None` if no force was computed).
     pub peak_force: Option<(f64, f64)>,
+    /// A legal but unusual run (very many steps, a step below 1 µs), in words.
+    pub warning: Option<String>,
 }
 
 /// Why a simulation failed.
@@ -63,6 +65,15 @@ pub enum SimulateError {
         /// The time step, s.
         dt_s: f64,
         /// Why the stepping is rejected.
+        #[source]
+        source: muscle::TrajectoryError,
+    },
+    /// The time step and the input record make no run (no step fits) or an endless one.
+    #[error("{input}: {source}")]
+    RunLength {
+        /// The input file.
+        input: PathBuf,
+        /// Why.
         #[source]
         source: muscle::TrajectoryError,
     },
@@ -123,6 +134,12 @@ pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateEr
         None => ReferenceStepping::at_1khz(dt_s),
     }
     .map_err(|source| SimulateError::Stepping { dt_s, source })?;
+    let warning = stepping
+        .check_run(&trajectory)
+        .map_err(|source| SimulateError::RunLength {
+            input: options.input.clone(),
+            source,
+        })?;
 
     let output_error = |source| SimulateError::Output {
         file: options.out.clone(),
@@ -200,6 +217,7 @@ pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateEr
         steps: stepping.last_step(&trajectory),
         rows,
         peak_force: peak,
+        warning,
     })
 }
 

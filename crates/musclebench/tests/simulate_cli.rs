@@ -261,6 +261,20 @@ fn input_errors() {
         "time_s,path_length_m,activation\n0,0.05,0\n1,0.05\n",
         "line 3",
     );
+    rejected(
+        "time_s,path_length_m,activation,activation\n0,0.05,0,1\n1,0.05,0,1\n",
+        "column `activation` twice",
+    );
+    // 1e300 s at MAT_156's reference step of 1e-4 s: 1e304 steps.
+    rejected(
+        "time_s,path_length_m,activation\n0,0.05,0\n1e300,0.05,0\n",
+        "would not finish in a day",
+    );
+    // A record shorter than one reference step: no step.
+    rejected(
+        "time_s,path_length_m,activation\n0,0.05,0\n0.00005,0.05,0\n",
+        "longer than the input record",
+    );
 }
 
 #[test]

@@ -376,6 +376,29 @@ pub struct SceneFile {
 }
 
 impl SceneFile {
+    /// What is legal but unusual in this scene, one line each: a duration that is not a whole
+    /// number of rigid steps (the run stops at the last step that does not pass it), a run of
+    /// very many rigid steps or a rigid step below 1 µs.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut warnings = Vec::new();
+        let steps = self.duration_s / self.time_step_s;
+        if (steps - (steps + 1e-9).floor()).abs() > 1e-9 * steps.max(1.0) {
+            warnings.push(format!(
+                "duration_s = {} s is not a whole number of rigid steps of {} s: the run stops \
+                 at {} s",
+                self.duration_s,
+                self.time_step_s,
+                (steps + 1e-9).floor() * self.time_step_s
+            ));
+        }
+        if let Ok(Some(warning)) =
+            muscle::stepping::check_run_length(self.time_step_s, self.duration_s, "duration_s")
+        {
+            warnings.push(warning);
+        }
+        warnings
+    }
+
     /// Reads and validates the scene file at `path` (not yet the URDF or parameter files; see
     /// [`Scene::build`]); its muscles' models are those of [`Registry::builtin`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SceneError> {
@@ -825,6 +848,16 @@ impl Scene {
                         return Err(joint_error(format!(
                             "its parent link `{}` must be fixed (set fixed_root, or drive the parent's own joint)",
                             joint.parent
+                        )));
+                    }
+                    let [lower, upper] = joint.limits;
+                    let (from, to) = d.waveform.range();
+                    let slack = 1e-9 * lower.abs().max(upper.abs()).max(1.0);
+                    // A URDF joint without limits reads [0, 0].
+                    if lower < upper && (from < lower - slack || to > upper + slack) {
+                        return Err(joint_error(format!(
+                            "the driver moves it over [{from}, {to}], beyond the joint's URDF \
+                             limits [{lower}, {upper}]"
                         )));
                     }
                     (joint, pose_to_f64(world.bodies[parent].position()), child)
