@@ -11,7 +11,8 @@
 //!   and report section;
 //! * [`analysis`]: the analyses as pure functions (interpolation, Levenberg–Marquardt, Hill fit,
 //!   Welch spectra and system identification);
-//! * [`figure`]: PNG figures in the paper's style;
+//! * [`figure_style`]: the models' and the data's colours in the figures, which are drawn in
+//!   the paper's style with the [`figure`] crate;
 //! * [`data`]: finding and reading the experimental data;
 //! * [`runner`]: every trial in parallel, then `summary.json`, `report.md` and the CSVs.
 //!
@@ -43,7 +44,7 @@ pub mod data;
 pub mod error;
 pub mod experiment;
 pub mod experiments;
-pub mod figure;
+pub mod figure_style;
 pub mod profile;
 pub mod runner;
 pub mod trial;

@@ -4,8 +4,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use benchmark::figure::{Color, Figure, Panel, Series, SeriesStyle, model_color};
+use benchmark::figure_style::model_color;
 use benchmark::runner::write_file;
+use figure::{Color, Figure, Panel, Series, SeriesStyle};
 use human_scene::batch::{ObserverFactory, PlannedRun, run_all_observed};
 use human_scene::metrics::{FallMetrics, Metrics, Peak, SledMetrics};
 use human_scene::{ControlMode, ControlSettings, RunResult, RunSpec};

@@ -17,7 +17,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use benchmark::figure::{Color, Figure, Panel, Series, SeriesStyle};
+use figure::{Color, Figure, Panel, Series, SeriesStyle};
 use human_scene::{ControlMode, ControlSettings, HumanRun, HumanSceneError, HumanSceneFile};
 use muscle::{ModelId, ModelOptions};
 use rapier_actuator::moment_arm::AxisMotion;

@@ -4,8 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
+use figure::{Color, Figure, Panel, Series, SeriesStyle};
+
 use crate::experiment::ModelRuns;
-use crate::figure::{Color, EXPERIMENT_COLOR, Figure, Panel, Series, SeriesStyle, model_color};
+use crate::figure_style::{EXPERIMENT_COLOR, model_color};
 
 use super::data::{Figure7Panel, InjuryThresholds};
 use super::metrics::ModelMetrics;

@@ -2,7 +2,9 @@
 //! points (A), the maximal and sub-maximal active curves with the testing data (B), and the
 //! force of the `n = 1.0` trials over time with the two sample markers (C).
 
-use crate::figure::{Color, EXPERIMENT_COLOR, Figure, Panel, Series, SeriesStyle, model_color};
+use figure::{Color, Figure, Panel, Series, SeriesStyle};
+
+use crate::figure_style::{EXPERIMENT_COLOR, model_color};
 
 use super::testing_data::{ForceLengthData, Source};
 use super::{DataComparison, ModelForceLength, TrialKind};

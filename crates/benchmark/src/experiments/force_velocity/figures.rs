@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
+use figure::{Color, Figure, FigureError, Panel, Series, SeriesStyle};
+
 use crate::analysis::hill::HillCurve;
 use crate::analysis::interpolate::linspace;
-use crate::figure::{
-    Color, EXPERIMENT_COLOR, Figure, FigureError, Panel, Series, SeriesStyle, model_color,
-};
+use crate::figure_style::{EXPERIMENT_COLOR, model_color};
 
 use super::analysis::JoyceRackFits;
 use super::results::ModelResults;

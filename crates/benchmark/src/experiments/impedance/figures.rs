@@ -5,13 +5,13 @@
 
 use std::path::{Path, PathBuf};
 
+use figure::{Color, Figure, FigureError, Panel, Series, SeriesStyle};
+
 use crate::analysis::impedance::{
     ImpedanceEstimate, KIRSCH_DAMPING_N_S_PER_MM, KIRSCH_STIFFNESS_N_PER_MM, ReferenceLine,
     SAMPLE_INTERVAL_S,
 };
-use crate::figure::{
-    Color, EXPERIMENT_COLOR, Figure, FigureError, Panel, Series, SeriesStyle, model_color,
-};
+use crate::figure_style::{EXPERIMENT_COLOR, model_color};
 
 use super::analysis::{Fig3Metrics, ModelAnalysis, TrialAnalysis};
 use super::data::{Curve, KirschData};

@@ -18,11 +18,12 @@ pub mod trials;
 
 use std::path::PathBuf;
 
+use figure::FigureError;
+
 pub use crate::analysis::impedance::{PAPER_COHERENCE_THRESHOLD, SCRIPT_COHERENCE_THRESHOLD};
 use crate::data::DataLocation;
 use crate::error::BenchmarkError;
 use crate::experiment::{EvaluationContext, Experiment, ExperimentOutcome, ModelRuns, Scope};
-use crate::figure::FigureError;
 use crate::profile::ModelProfile;
 use crate::trial::TrialSpec;
 

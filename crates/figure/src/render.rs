@@ -9,10 +9,10 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::font::FONT_FAMILY;
-use super::geometry::{Bounds, Corner, End, format_tick};
-use super::raster::{SUPERSAMPLING, render_png};
-use super::{Figure, FigureError, Panel, Series, SeriesStyle};
+use crate::font::FONT_FAMILY;
+use crate::geometry::{Bounds, Corner, End, format_tick};
+use crate::raster::{SUPERSAMPLING, render_png};
+use crate::{Figure, FigureError, Panel, Series, SeriesStyle};
 
 /// Sizes of the figure's elements, in pixels.
 struct Metrics {
@@ -116,7 +116,7 @@ const BACKDROP_OPACITY: f64 = 0.85;
 type Chart<'a, DB, X> = ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>;
 
 /// Draws `figure` and writes it to `path` as a PNG file.
-pub(super) fn save_png(
+pub(crate) fn save_png(
     figure: &Figure,
     path: &Path,
     font: &'static FontRef<'static>,
@@ -543,7 +543,7 @@ fn text_style(size: u32) -> TextStyle<'static> {
 }
 
 /// plotters' colour for a palette colour.
-fn rgb(color: super::Color) -> RGBColor {
+fn rgb(color: crate::Color) -> RGBColor {
     RGBColor(color.r, color.g, color.b)
 }
 

@@ -18,7 +18,7 @@ pub const FONT_ENV_VAR: &str = "MUSCLEBENCH_FONT";
 
 /// The font family name the figure text is drawn with; the discovered font is registered
 /// under it.
-pub(super) const FONT_FAMILY: &str = "sans-serif";
+pub(crate) const FONT_FAMILY: &str = "sans-serif";
 
 /// Common locations of a sans-serif TrueType font, most likely first.
 const DEFAULT_FONT_PATHS: &[&str] = &[
@@ -131,7 +131,7 @@ pub fn ensure_font() -> Result<&'static Path, FontError> {
 }
 
 /// The registered font (see [`ensure_font`]).
-pub(super) fn figure_font() -> Result<&'static FontRef<'static>, FontError> {
+pub(crate) fn figure_font() -> Result<&'static FontRef<'static>, FontError> {
     registered().map(|registered| &registered.font)
 }
 

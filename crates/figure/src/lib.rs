@@ -1,10 +1,34 @@
-//! Multi-panel PNG figures in the style of the paper's figures: a declarative description
+//! Multi-panel PNG figures in the style of a paper's figures: a declarative description
 //! ([`Figure`] of [`Panel`]s of [`Series`]) rendered with plotters' pure-Rust bitmap
 //! backend.
 //!
-//! Every model has a fixed colour ([`model_color`]) so that all figures agree. Points that
-//! are not finite are skipped (a NaN breaks a line), empty series and panels render as empty
-//! axes, and ranges left as `None` cover the data with a small margin.
+//! Each series has its own [`Color`]; the caller picks them (the benchmark gives each muscle
+//! model a fixed colour so that all its figures agree). Points that are not finite are
+//! skipped (a NaN breaks a line), empty series and panels render as empty axes, and ranges
+//! left as `None` cover the data with a small margin.
+//!
+//! ```
+//! use figure::{Color, Figure, Panel, Series, SeriesStyle};
+//!
+//! let parabola = (0..=20).map(|i| f64::from(i) / 10.0).map(|x| (x, x * x)).collect();
+//! let panel = Panel {
+//!     series: vec![Series::new(
+//!         "x²",
+//!         parabola,
+//!         SeriesStyle::LineWithMarkers,
+//!         Color::rgb(0, 114, 178),
+//!     )],
+//!     horizontal_lines: vec![(2.0, "threshold".into())],
+//!     ..Panel::new("A parabola", "x", "y")
+//! };
+//! let figure = Figure::new("One panel", 1, vec![panel]);
+//! let dir = tempfile::tempdir()?;
+//! let file = dir.path().join("parabola.png");
+//! figure.save_png(&file)?;
+//! assert_eq!(figure.size_px(), (520, 420));
+//! assert!(std::fs::metadata(&file)?.len() > 0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 //!
 //! # Layout
 //! A figure is a grid of `columns` × [`Figure::rows`] cells of `panel_size_px` each, below a
@@ -55,15 +79,6 @@ impl Color {
     pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
         Self { r, g, b }
     }
-}
-
-/// Colour of experimental data (dark grey).
-pub const EXPERIMENT_COLOR: Color = Color::rgb(70, 70, 70);
-
-/// The colour of `model`'s curves: the one of its registry entry ([`muscle::ModelSpec::colour`]).
-pub fn model_color(model: muscle::ModelId) -> Color {
-    let [r, g, b] = model.colour();
-    Color::rgb(r, g, b)
 }
 
 /// How a series is drawn.

@@ -1,7 +1,7 @@
 //! Panel geometry independent of plotters: axis ranges, clipping of lines to the plotted
 //! box, the choice of the emptiest corner for the legend and annotations, tick labels.
 
-use super::{FigureError, Panel, Series};
+use crate::{FigureError, Panel, Series};
 
 /// Fraction of the data span added on each side of an automatic axis range.
 const MARGIN_FRACTION: f64 = 0.05;
@@ -34,22 +34,22 @@ const MAX_LOG_MINOR: usize = 100;
 
 /// The ticks of a logarithmic axis.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) struct LogTicks {
+pub(crate) struct LogTicks {
     /// Labelled ticks with grid lines.
-    pub(super) labelled: Vec<f64>,
+    pub(crate) labelled: Vec<f64>,
     /// Unlabelled minor grid lines (the other integer multiples of powers of ten).
-    pub(super) minor: Vec<f64>,
+    pub(crate) minor: Vec<f64>,
 }
 
 /// One axis of a panel: the plotted range and whether it is logarithmic.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Axis {
+pub(crate) struct Axis {
     /// Lower end of the plotted range.
-    pub(super) lo: f64,
+    pub(crate) lo: f64,
     /// Upper end of the plotted range.
-    pub(super) hi: f64,
+    pub(crate) hi: f64,
     /// Logarithmic scale (`lo > 0`).
-    pub(super) log: bool,
+    pub(crate) log: bool,
 }
 
 impl Axis {
@@ -69,7 +69,7 @@ impl Axis {
     }
 
     /// Whether `v` lies in the plotted range.
-    pub(super) fn contains(self, v: f64) -> bool {
+    pub(crate) fn contains(self, v: f64) -> bool {
         Self::accepts(self.log, v) && (self.lo..=self.hi).contains(&v)
     }
 
@@ -112,7 +112,7 @@ impl Axis {
 
     /// Ticks of a logarithmic axis: the sparsest of decades, 1-2-5 or 1…9 multiples of
     /// powers of ten that gives [`MIN_LOG_TICKS`] labels, thinned to [`MAX_LOG_TICKS`].
-    pub(super) fn log_ticks(self) -> LogTicks {
+    pub(crate) fn log_ticks(self) -> LogTicks {
         let multiples = |mantissas: &[f64]| self.decade_multiples(mantissas);
         let labelled = LOG_MANTISSAS
             .iter()
@@ -165,11 +165,11 @@ impl Axis {
 
 /// The plotted box of a panel.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Bounds {
+pub(crate) struct Bounds {
     /// The horizontal axis.
-    pub(super) x: Axis,
+    pub(crate) x: Axis,
     /// The vertical axis (always linear).
-    pub(super) y: Axis,
+    pub(crate) y: Axis,
 }
 
 impl Bounds {
@@ -179,7 +179,7 @@ impl Bounds {
     /// # Errors
     /// [`FigureError::InvalidRange`] for an explicit range that is not finite, empty or
     /// reversed, or not positive on a log axis.
-    pub(super) fn of(panel: &Panel) -> Result<Self, FigureError> {
+    pub(crate) fn of(panel: &Panel) -> Result<Self, FigureError> {
         let points = || {
             panel
                 .series
@@ -208,7 +208,7 @@ impl Bounds {
     }
 
     /// The points of `series` inside the box, for markers.
-    pub(super) fn inside(&self, series: &Series) -> Vec<(f64, f64)> {
+    pub(crate) fn inside(&self, series: &Series) -> Vec<(f64, f64)> {
         series
             .points
             .iter()
@@ -219,7 +219,7 @@ impl Bounds {
 
     /// The polylines that draw `points` inside the box: a non-finite point (or a
     /// non-positive x on a log axis) breaks the line, and segments are clipped to the box.
-    pub(super) fn clipped_runs(&self, points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+    pub(crate) fn clipped_runs(&self, points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
         let mut runs = Vec::new();
         let mut current = Vec::new();
         for pair in points.windows(2) {
@@ -293,7 +293,7 @@ impl Bounds {
 
     /// The corners ordered from the fewest to the most points of `panel` inside them; ties
     /// keep the preference upper right, upper left, lower right, lower left.
-    pub(super) fn corners_by_emptiness(&self, panel: &Panel) -> [Corner; 4] {
+    pub(crate) fn corners_by_emptiness(&self, panel: &Panel) -> [Corner; 4] {
         let mut counts = Corner::ALL.map(|corner| (corner, 0_usize));
         for (fx, fy) in self.fractions(panel) {
             for (corner, count) in &mut counts {
@@ -309,7 +309,7 @@ impl Bounds {
     /// The end of a horizontal line at `y` where its label goes: not under a box in one of
     /// the `taken` corners if possible, then the end with fewer points of `panel` just above
     /// the line; the right end on a tie.
-    pub(super) fn label_end(&self, panel: &Panel, y: f64, taken: &[Corner]) -> End {
+    pub(crate) fn label_end(&self, panel: &Panel, y: f64, taken: &[Corner]) -> End {
         let line = self.y.fraction(y);
         let band = (line, line + LABEL_BAND_HEIGHT);
         let (mut left, mut right) = (0_usize, 0_usize);
@@ -334,7 +334,7 @@ impl Bounds {
 
 /// An end of a horizontal line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum End {
+pub(crate) enum End {
     /// The left end.
     Left,
     /// The right end.
@@ -364,7 +364,7 @@ struct ClippedSegment {
 
 /// A corner of a panel's plotted box.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Corner {
+pub(crate) enum Corner {
     /// Top right.
     UpperRight,
     /// Top left.
@@ -400,7 +400,7 @@ impl Corner {
     }
 
     /// Whether the corner is on the right side.
-    pub(super) fn is_right(self) -> bool {
+    pub(crate) fn is_right(self) -> bool {
         matches!(self, Self::UpperRight | Self::LowerRight)
     }
 
@@ -424,14 +424,14 @@ impl Corner {
     }
 
     /// Whether the corner is at the top.
-    pub(super) fn is_top(self) -> bool {
+    pub(crate) fn is_top(self) -> bool {
         matches!(self, Self::UpperRight | Self::UpperLeft)
     }
 }
 
 /// A tick label: at most four significant digits, no trailing zeros, scientific notation
 /// for very large or very small magnitudes.
-pub(super) fn format_tick(v: f64) -> String {
+pub(crate) fn format_tick(v: f64) -> String {
     let magnitude = v.abs();
     if magnitude < 1e-12 {
         return "0".to_owned();
@@ -451,7 +451,7 @@ pub(super) fn format_tick(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figure::{Color, SeriesStyle};
+    use crate::{Color, SeriesStyle};
 
     fn linear_box() -> Bounds {
         Bounds {

@@ -8,21 +8,21 @@ use ab_glyph::FontRef;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::FigureError;
-use super::text::TextBackend;
+use crate::FigureError;
+use crate::text::TextBackend;
 
 /// Linear factor between the drawn and the written image.
-pub(super) const SUPERSAMPLING: u32 = 2;
+pub(crate) const SUPERSAMPLING: u32 = 2;
 
 /// Bytes per RGB pixel.
 const CHANNELS: usize = 3;
 
 /// The drawing area figures are drawn on.
-pub(super) type Canvas<'a> = DrawingArea<TextBackend<BitMapBackend<'a>>, Shift>;
+pub(crate) type Canvas<'a> = DrawingArea<TextBackend<BitMapBackend<'a>>, Shift>;
 
 /// Calls `draw` on a white canvas of `size` × [`SUPERSAMPLING`] pixels with text in `font`,
 /// then writes the canvas, scaled down to `size`, to `path` as PNG.
-pub(super) fn render_png(
+pub(crate) fn render_png(
     path: &Path,
     size: (u32, u32),
     font: &'static FontRef<'static>,

@@ -2,16 +2,16 @@
 
 use std::path::{Path, PathBuf};
 
-use benchmark::figure::{
-    Color, EXPERIMENT_COLOR, Figure, FigureError, FontError, Panel, Series, SeriesStyle,
-    TITLE_BAND_PX, find_font, model_color,
+use figure::{
+    Color, Figure, FigureError, FontError, Panel, Series, SeriesStyle, TITLE_BAND_PX, find_font,
 };
-use muscle::ModelId;
 
-// The built-in models' colours: Okabe–Ito blue, vermillion and bluish green.
+// The benchmark's colours: its models' (Okabe–Ito blue, vermillion and bluish green) and the
+// experimental data's (dark grey).
 const MAT156_COLOR: Color = Color::rgb(0, 114, 178);
 const EHTM_COLOR: Color = Color::rgb(213, 94, 0);
 const VEXAT_COLOR: Color = Color::rgb(0, 158, 115);
+const EXPERIMENT_COLOR: Color = Color::rgb(70, 70, 70);
 
 /// The PNG file signature.
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
@@ -268,14 +268,4 @@ fn invalid_range_and_layout_are_errors_and_write_nothing() {
         Err(FigureError::InvalidLayout { .. })
     ));
     assert!(!path.exists());
-}
-
-#[test]
-fn every_model_has_its_own_colour() {
-    let mut colours: Vec<Color> = ModelId::BUILTIN.into_iter().map(model_color).collect();
-    assert_eq!(colours, [MAT156_COLOR, EHTM_COLOR, VEXAT_COLOR]);
-    colours.push(EXPERIMENT_COLOR);
-    for (i, a) in colours.iter().enumerate() {
-        assert!(colours[i + 1..].iter().all(|b| a != b));
-    }
 }

@@ -12,7 +12,7 @@ use plotters_backend::{
 };
 
 /// `inner` with text drawn in `font`.
-pub(super) struct TextBackend<B> {
+pub(crate) struct TextBackend<B> {
     /// The backend everything is drawn on.
     inner: B,
     /// The font of all text.
@@ -21,7 +21,7 @@ pub(super) struct TextBackend<B> {
 
 impl<B> TextBackend<B> {
     /// Wraps `inner`, drawing text in `font`.
-    pub(super) fn new(inner: B, font: &'static FontRef<'static>) -> Self {
+    pub(crate) fn new(inner: B, font: &'static FontRef<'static>) -> Self {
         Self { inner, font }
     }
 }
@@ -205,7 +205,7 @@ impl<B: DrawingBackend> DrawingBackend for TextBackend<B> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::figure::font::figure_font;
+    use crate::font::figure_font;
 
     #[test]
     fn glyphs_keep_their_left_side_bearing() {
