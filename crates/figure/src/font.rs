@@ -7,9 +7,9 @@
 //! Sans and Liberation Sans on Debian/Ubuntu, Fedora, Arch and macOS.
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
-use ab_glyph::FontRef;
+use ab_glyph::{FontRef, InvalidFont};
 use plotters::style::{FontStyle, register_font};
 
 /// The environment variable that names the `.ttf` file to draw figure text with. When it is
@@ -42,7 +42,7 @@ const DEFAULT_FONT_PATHS: &[&str] = &[
 ];
 
 /// Why no font could be registered for the figures.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum FontError {
     /// None of the candidate paths is an existing file.
     #[error(
@@ -56,12 +56,14 @@ pub enum FontError {
         tried: Vec<PathBuf>,
     },
     /// The font file exists but cannot be read.
-    #[error("cannot read font file {}: {message}", path.display())]
+    #[error("cannot read font file {}: {source}", path.display())]
     Unreadable {
         /// The font file.
         path: PathBuf,
-        /// The I/O error.
-        message: String,
+        /// The I/O error (shared: the outcome of the one registration is handed to every
+        /// caller, see [`ensure_font`]).
+        #[source]
+        source: Arc<std::io::Error>,
     },
     /// The file was read but is not a TrueType/OpenType font.
     #[error(
@@ -71,6 +73,9 @@ pub enum FontError {
     Invalid {
         /// The font file.
         path: PathBuf,
+        /// The parser's error.
+        #[source]
+        source: InvalidFont,
     },
 }
 
@@ -150,15 +155,48 @@ fn registered() -> Result<&'static RegisteredFont, FontError> {
 
 /// Reads and parses the font at `path` and registers it with plotters as [`FONT_FAMILY`].
 fn register(path: &Path) -> Result<FontRef<'static>, FontError> {
-    let bytes = std::fs::read(path).map_err(|e| FontError::Unreadable {
+    let bytes = std::fs::read(path).map_err(|source| FontError::Unreadable {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source: Arc::new(source),
     })?;
-    let invalid = || FontError::Invalid {
+    let invalid = |source| FontError::Invalid {
         path: path.to_path_buf(),
+        source,
     };
     let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-    let font = FontRef::try_from_slice(bytes).map_err(|_| invalid())?;
-    register_font(FONT_FAMILY, FontStyle::Normal, bytes).map_err(|_| invalid())?;
+    let font = FontRef::try_from_slice(bytes).map_err(invalid)?;
+    // plotters parses the same bytes with the same ab_glyph and fails exactly when that
+    // parse fails, dropping ab_glyph's `InvalidFont` for an opaque error of its own; it is
+    // restored here (unreachable once the parse above succeeded).
+    register_font(FONT_FAMILY, FontStyle::Normal, bytes).map_err(|_| invalid(InvalidFont))?;
     Ok(font)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::error::Error as _;
+
+    use super::*;
+
+    #[test]
+    fn unreadable_and_invalid_font_files_keep_their_cause() {
+        let dir = tempfile::tempdir().unwrap();
+        let error = register(dir.path()).unwrap_err();
+        assert!(
+            matches!(&error, FontError::Unreadable { path, .. } if path == dir.path()),
+            "{error:?}"
+        );
+        assert!(
+            error
+                .source()
+                .is_some_and(|s| s.is::<Arc<std::io::Error>>())
+        );
+        let not_a_font = dir.path().join("font.ttf");
+        std::fs::write(&not_a_font, b"not a font").unwrap();
+        let error = register(&not_a_font).unwrap_err();
+        assert!(
+            matches!(&error, FontError::Invalid { path, source: InvalidFont } if *path == not_a_font),
+            "{error:?}"
+        );
+    }
 }

@@ -55,6 +55,10 @@ mod text;
 
 use std::path::{Path, PathBuf};
 
+use plotters::drawing::DrawingAreaErrorKind;
+use plotters_backend::DrawingErrorKind;
+use plotters_bitmap::BitMapBackendError;
+
 pub use font::{FONT_ENV_VAR, FontError, ensure_font, find_font, font_candidates};
 
 /// Height in pixels of the band that holds the figure title (absent when the title is empty).
@@ -224,9 +228,10 @@ impl Figure {
     /// # Errors
     /// [`FigureError::InvalidLayout`] for zero columns or an empty panel size,
     /// [`FigureError::InvalidRange`] for an unusable explicit range, [`FigureError::Font`]
-    /// when no font can be registered, [`FigureError::Backend`] when plotting fails and
-    /// [`FigureError::Write`] when the file cannot be written (or its name does not end in
-    /// `.png`).
+    /// when no font can be registered, [`FigureError::Backend`] when plotting fails,
+    /// [`FigureError::NotPng`] when the name does not end in `.png`, [`FigureError::Write`]
+    /// when the file cannot be created and [`FigureError::Encode`] when the PNG cannot be
+    /// encoded or written.
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), FigureError> {
         if self.columns == 0 || self.panel_size_px.0 == 0 || self.panel_size_px.1 == 0 {
             return Err(FigureError::InvalidLayout {
@@ -244,17 +249,33 @@ pub enum FigureError {
     /// No font could be found or registered.
     #[error(transparent)]
     Font(#[from] FontError),
-    /// The PNG file could not be written.
-    #[error("cannot write figure {}: {message}", path.display())]
+    /// The file name does not end in `.png`.
+    #[error("cannot write figure {}: the file name must end in .png", path.display())]
+    NotPng {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The PNG file cannot be created (a missing directory, no permission).
+    #[error("cannot write figure {}: {source}", path.display())]
     Write {
         /// The file.
         path: PathBuf,
-        /// The underlying error.
-        message: String,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The image cannot be encoded as PNG or written to its file.
+    #[error("cannot write figure {}: {source}", path.display())]
+    Encode {
+        /// The file.
+        path: PathBuf,
+        /// The bitmap backend's error.
+        #[source]
+        source: DrawingErrorKind<BitMapBackendError>,
     },
     /// plotters failed while drawing.
     #[error("plotting backend error: {0}")]
-    Backend(String),
+    Backend(#[source] DrawingAreaErrorKind<BitMapBackendError>),
     /// An explicit axis range is not finite, empty or reversed, or not positive on a
     /// logarithmic axis.
     #[error("panel {panel:?}: invalid {axis} range {lo}..{hi}")]

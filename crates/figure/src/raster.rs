@@ -34,9 +34,7 @@ pub(crate) fn render_png(
         let backend = TextBackend::new(BitMapBackend::with_buffer(&mut pixels, drawn_size), font);
         let canvas = backend.into_drawing_area();
         draw(&canvas)?;
-        canvas
-            .present()
-            .map_err(|e| FigureError::Backend(e.to_string()))?;
+        canvas.present().map_err(FigureError::Backend)?;
     }
     write_png(path, size, &downsample(&pixels, drawn_size))
 }
@@ -71,23 +69,28 @@ fn downsample(pixels: &[u8], size: (u32, u32)) -> Vec<u8> {
 
 /// Writes RGB `pixels` of the given size to `path` as PNG.
 fn write_png(path: &Path, size: (u32, u32), pixels: &[u8]) -> Result<(), FigureError> {
-    let write_error = |message: String| FigureError::Write {
-        path: path.to_path_buf(),
-        message,
-    };
     let is_png = path
         .extension()
         .is_some_and(|ext| ext.eq_ignore_ascii_case("png"));
     if !is_png {
-        return Err(write_error("the file name must end in .png".to_owned()));
+        return Err(FigureError::NotPng {
+            path: path.to_path_buf(),
+        });
     }
-    // Reports a missing directory or a permission problem with the plain I/O message.
-    std::fs::File::create(path).map_err(|e| write_error(e.to_string()))?;
+    // Reports a missing directory or a permission problem with the plain I/O error.
+    std::fs::File::create(path).map_err(|source| FigureError::Write {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let encode_error = |source| FigureError::Encode {
+        path: path.to_path_buf(),
+        source,
+    };
     let mut backend = BitMapBackend::new(path, size);
     backend
         .blit_bitmap((0, 0), size, pixels)
-        .map_err(|e| write_error(e.to_string()))?;
-    backend.present().map_err(|e| write_error(e.to_string()))
+        .map_err(encode_error)?;
+    backend.present().map_err(encode_error)
 }
 
 #[cfg(test)]

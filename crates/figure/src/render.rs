@@ -8,6 +8,7 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_bitmap::BitMapBackendError;
 
 use crate::font::FONT_FAMILY;
 use crate::geometry::{Bounds, Corner, End, format_tick};
@@ -132,7 +133,7 @@ pub(crate) fn save_png(
 }
 
 /// Draws the title band and the grid of panels on `root`.
-fn draw_figure<DB: DrawingBackend>(
+fn draw_figure<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
     figure: &Figure,
     bounds: &[Bounds],
     root: &DrawingArea<DB, Shift>,
@@ -147,7 +148,7 @@ fn draw_figure<DB: DrawingBackend>(
 }
 
 /// Writes `title` centred in `band`.
-fn draw_title<DB: DrawingBackend>(
+fn draw_title<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
     band: &DrawingArea<DB, Shift>,
     title: &str,
 ) -> Result<(), FigureError> {
@@ -158,11 +159,11 @@ fn draw_title<DB: DrawingBackend>(
     let style = text_style(M.title_font).pos(Pos::new(HPos::Center, VPos::Center));
     let centre = (px(width) / 2, px(height) / 2);
     band.draw(&Text::new(title, centre, style))
-        .map_err(backend_error)
+        .map_err(FigureError::Backend)
 }
 
 /// Draws one panel in its grid cell.
-fn draw_panel<DB: DrawingBackend>(
+fn draw_panel<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
     cell: &DrawingArea<DB, Shift>,
     panel: &Panel,
     bounds: Bounds,
@@ -185,7 +186,7 @@ fn draw_chart<DB, X>(
     x: X,
 ) -> Result<(), FigureError>
 where
-    DB: DrawingBackend,
+    DB: DrawingBackend<ErrorType = BitMapBackendError>,
     X: AsRangedCoord<Value = f64>,
     X::CoordDescType: ValueFormatter<f64>,
 {
@@ -199,7 +200,7 @@ where
     }
     let mut chart = builder
         .build_cartesian_2d(x, bounds.y.lo..bounds.y.hi)
-        .map_err(backend_error)?;
+        .map_err(FigureError::Backend)?;
     let boxes = BoxCorners::of(panel, bounds);
     draw_mesh(&mut chart, panel)?;
     draw_horizontal_lines(&mut chart, panel, bounds)?;
@@ -246,7 +247,7 @@ impl BoxCorners {
 /// logarithmic axis, whose ticks carry them).
 fn draw_mesh<'a, DB, X>(chart: &mut Chart<'a, DB, X>, panel: &Panel) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let formatter = |v: &f64| format_tick(*v);
@@ -266,7 +267,7 @@ where
         .max_light_lines(0)
         .axis_style(TEXT_COLOR.stroke_width(M.thin_line))
         .draw()
-        .map_err(backend_error)
+        .map_err(FigureError::Backend)
 }
 
 /// The panel's horizontal reference lines inside the y range, as their two ends and label.
@@ -285,7 +286,7 @@ fn draw_horizontal_lines<'a, DB, X>(
     bounds: Bounds,
 ) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let (dash, gap) = M.reference_dash;
@@ -293,7 +294,7 @@ where
     for (ends, _) in visible_lines(panel, bounds) {
         chart
             .draw_series(DashedLineSeries::new(ends, dash, gap, style))
-            .map_err(backend_error)?;
+            .map_err(FigureError::Backend)?;
     }
     Ok(())
 }
@@ -307,7 +308,7 @@ fn draw_line_labels<'a, DB, X>(
     taken: &[Corner],
 ) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let labelled = visible_lines(panel, bounds).filter(|(_, label)| !label.is_empty());
@@ -326,14 +327,14 @@ fn draw_line_label<'a, DB, X>(
     ends: [(f64, f64); 2],
 ) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let style = text_style(M.small_font).color(&REFERENCE_COLOR);
     let (width, height) = chart
         .plotting_area()
         .estimate_text_size(label, &style)
-        .map_err(backend_error)?;
+        .map_err(FigureError::Backend)?;
     let (width, height) = (px(width), px(height));
     let (anchor, left) = match end {
         End::Left => (ends[0], M.box_padding),
@@ -353,7 +354,7 @@ where
         EmptyElement::at(anchor) + backdrop + Text::new(label.to_owned(), (left, top), style);
     chart
         .draw_series(std::iter::once(text))
-        .map_err(backend_error)?;
+        .map_err(FigureError::Backend)?;
     Ok(())
 }
 
@@ -364,7 +365,7 @@ fn draw_series<'a, DB, X>(
     bounds: Bounds,
 ) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let color = rgb(series.color);
@@ -375,7 +376,7 @@ where
             for run in runs() {
                 chart
                     .draw_series(LineSeries::new(run, line))
-                    .map_err(backend_error)?;
+                    .map_err(FigureError::Backend)?;
             }
         }
         SeriesStyle::Dashed => {
@@ -383,7 +384,7 @@ where
             for run in runs() {
                 chart
                     .draw_series(DashedLineSeries::new(run, dash, gap, line))
-                    .map_err(backend_error)?;
+                    .map_err(FigureError::Backend)?;
             }
         }
         SeriesStyle::Markers => {}
@@ -395,7 +396,7 @@ where
         let markers = bounds.inside(series).into_iter();
         chart
             .draw_series(markers.map(|p| Circle::new(p, M.marker_radius, color.filled())))
-            .map_err(backend_error)?;
+            .map_err(FigureError::Backend)?;
     }
     add_legend_entry(chart, series)
 }
@@ -406,7 +407,7 @@ fn add_legend_entry<'a, DB, X>(
     series: &Series,
 ) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     if series.label.is_empty() {
@@ -415,7 +416,7 @@ where
     let (style, color) = (series.style, rgb(series.color));
     chart
         .draw_series(std::iter::empty::<EmptyElement<(f64, f64), DB>>())
-        .map_err(backend_error)?
+        .map_err(FigureError::Backend)?
         .label(series.label.as_str())
         .legend(move |origin| legend_glyph(style, color, origin));
     Ok(())
@@ -423,7 +424,7 @@ where
 
 /// The legend sample of a series style at `origin`: two line segments (one continuous line,
 /// or two dashes) and a marker in the middle, the parts the style lacks drawn transparent.
-fn legend_glyph<'a, DB: DrawingBackend + 'a>(
+fn legend_glyph<'a, DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a>(
     style: SeriesStyle,
     color: RGBColor,
     origin: (i32, i32),
@@ -456,7 +457,7 @@ fn legend_glyph<'a, DB: DrawingBackend + 'a>(
 /// Draws the legend of the labelled series in `corner` of the plot.
 fn draw_legend<'a, DB, X>(chart: &mut Chart<'a, DB, X>, corner: Corner) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     chart
@@ -468,7 +469,7 @@ where
         .background_style(WHITE.mix(BACKDROP_OPACITY))
         .border_style(BLACK.mix(0.3).stroke_width(M.thin_line))
         .draw()
-        .map_err(backend_error)
+        .map_err(FigureError::Backend)
 }
 
 /// plotters' legend position for a corner.
@@ -488,7 +489,7 @@ fn draw_annotations<'a, DB, X>(
     corner: Corner,
 ) -> Result<(), FigureError>
 where
-    DB: DrawingBackend + 'a,
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let area = chart.plotting_area().strip_coord_spec();
@@ -498,7 +499,7 @@ where
     for line in lines {
         let (width, height) = area
             .estimate_text_size(line, &style)
-            .map_err(backend_error)?;
+            .map_err(FigureError::Backend)?;
         text_width = text_width.max(px(width));
         line_height = line_height.max(px(height) + M.line_gap);
     }
@@ -511,13 +512,13 @@ where
     let frame = [(x0, y0), (x0 + size.0, y0 + size.1)];
     let border = BLACK.mix(0.3).stroke_width(M.thin_line);
     area.draw(&Rectangle::new(frame, WHITE.mix(BACKDROP_OPACITY).filled()))
-        .map_err(backend_error)?;
+        .map_err(FigureError::Backend)?;
     area.draw(&Rectangle::new(frame, border))
-        .map_err(backend_error)?;
+        .map_err(FigureError::Backend)?;
     for (row, line) in (0..).zip(lines) {
         let origin = (x0 + M.box_padding, y0 + M.box_padding + row * line_height);
         area.draw(&Text::new(line.as_str(), origin, style.clone()))
-            .map_err(backend_error)?;
+            .map_err(FigureError::Backend)?;
     }
     Ok(())
 }
@@ -550,11 +551,4 @@ fn rgb(color: crate::Color) -> RGBColor {
 /// A pixel length as a coordinate.
 fn px(length: u32) -> i32 {
     i32::try_from(length).unwrap_or(i32::MAX)
-}
-
-/// A plotters drawing error as a figure error.
-fn backend_error<E: std::error::Error + Send + Sync>(
-    error: DrawingAreaErrorKind<E>,
-) -> FigureError {
-    FigureError::Backend(error.to_string())
 }

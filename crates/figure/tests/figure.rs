@@ -201,11 +201,9 @@ fn font_error_names_every_tried_path() {
         dir.path().join("Other.ttf"),
     ];
     let error = find_font(&tried).unwrap_err();
-    assert_eq!(
-        error,
-        FontError::NotFound {
-            tried: tried.clone()
-        }
+    assert!(
+        matches!(&error, FontError::NotFound { tried: listed } if *listed == tried),
+        "{error:?}"
     );
     let message = error.to_string();
     for path in &tried {
@@ -239,13 +237,19 @@ fn unwritable_file_is_named_in_the_error() {
                 error.to_string().contains(&path.display().to_string()),
                 "{error}"
             );
+            let source = std::error::Error::source(&error)
+                .and_then(|source| source.downcast_ref::<std::io::Error>())
+                .expect("the I/O error is the source");
+            assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
         }
         other => panic!("expected a write error, got {other:?}"),
     }
+    let not_png = dir.path().join("figure.txt");
     assert!(matches!(
-        figure.save_png(dir.path().join("figure.txt")),
-        Err(FigureError::Write { .. })
+        figure.save_png(&not_png),
+        Err(FigureError::NotPng { path }) if path == not_png
     ));
+    assert!(!not_png.exists());
 }
 
 #[test]

@@ -50,12 +50,13 @@ pub enum HumanError {
     #[error(transparent)]
     Write(#[from] benchmark::BenchmarkError),
     /// A figure cannot be written.
-    #[error("{file}: {message}")]
+    #[error("{file}: {source}")]
     Output {
         /// The file.
         file: PathBuf,
-        /// What went wrong.
-        message: String,
+        /// The figure's error.
+        #[source]
+        source: figure::FigureError,
     },
     /// `--record` in a build without Rerun.
     #[error("--record: this musclebench was built without the `rerun` feature")]
@@ -187,10 +188,12 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
     files.push(file);
     for (name, figure) in figures(&results) {
         let file = options.out.join(format!("{name}.png"));
-        figure.save_png(&file).map_err(|e| HumanError::Output {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
+        figure
+            .save_png(&file)
+            .map_err(|source| HumanError::Output {
+                file: file.clone(),
+                source,
+            })?;
         files.push(file);
     }
     let file = options.out.join("report.md");
