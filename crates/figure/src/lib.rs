@@ -1,10 +1,34 @@
-//! Multi-panel PNG figures in the style of the paper's figures: a declarative description
+//! Multi-panel PNG figures in the style of a paper's figures: a declarative description
 //! ([`Figure`] of [`Panel`]s of [`Series`]) rendered with plotters' pure-Rust bitmap
 //! backend.
 //!
-//! Every model has a fixed colour ([`model_color`]) so that all figures agree. Points that
-//! are not finite are skipped (a NaN breaks a line), empty series and panels render as empty
-//! axes, and ranges left as `None` cover the data with a small margin.
+//! Each series has its own [`Color`]; the caller picks them (the benchmark gives each muscle
+//! model a fixed colour so that all its figures agree). Points that are not finite are
+//! skipped (a NaN breaks a line), empty series and panels render as empty axes, and ranges
+//! left as `None` cover the data with a small margin.
+//!
+//! ```
+//! use figure::{Color, Figure, Panel, Series, SeriesStyle};
+//!
+//! let parabola = (0..=20).map(|i| f64::from(i) / 10.0).map(|x| (x, x * x)).collect();
+//! let panel = Panel {
+//!     series: vec![Series::new(
+//!         "x²",
+//!         parabola,
+//!         SeriesStyle::LineWithMarkers,
+//!         Color::rgb(0, 114, 178),
+//!     )],
+//!     horizontal_lines: vec![(2.0, "threshold".into())],
+//!     ..Panel::new("A parabola", "x", "y")
+//! };
+//! let figure = Figure::new("One panel", 1, vec![panel]);
+//! let dir = tempfile::tempdir()?;
+//! let file = dir.path().join("parabola.png");
+//! figure.save_png(&file)?;
+//! assert_eq!(figure.size_px(), (520, 420));
+//! assert!(std::fs::metadata(&file)?.len() > 0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 //!
 //! # Layout
 //! A figure is a grid of `columns` × [`Figure::rows`] cells of `panel_size_px` each, below a
@@ -31,6 +55,10 @@ mod text;
 
 use std::path::{Path, PathBuf};
 
+use plotters::drawing::DrawingAreaErrorKind;
+use plotters_backend::DrawingErrorKind;
+use plotters_bitmap::BitMapBackendError;
+
 pub use font::{FONT_ENV_VAR, FontError, ensure_font, find_font, font_candidates};
 
 /// Height in pixels of the band that holds the figure title (absent when the title is empty).
@@ -55,15 +83,6 @@ impl Color {
     pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
         Self { r, g, b }
     }
-}
-
-/// Colour of experimental data (dark grey).
-pub const EXPERIMENT_COLOR: Color = Color::rgb(70, 70, 70);
-
-/// The colour of `model`'s curves: the one of its registry entry ([`muscle::ModelSpec::colour`]).
-pub fn model_color(model: muscle::ModelId) -> Color {
-    let [r, g, b] = model.colour();
-    Color::rgb(r, g, b)
 }
 
 /// How a series is drawn.
@@ -209,9 +228,10 @@ impl Figure {
     /// # Errors
     /// [`FigureError::InvalidLayout`] for zero columns or an empty panel size,
     /// [`FigureError::InvalidRange`] for an unusable explicit range, [`FigureError::Font`]
-    /// when no font can be registered, [`FigureError::Backend`] when plotting fails and
-    /// [`FigureError::Write`] when the file cannot be written (or its name does not end in
-    /// `.png`).
+    /// when no font can be registered, [`FigureError::Backend`] when plotting fails,
+    /// [`FigureError::NotPng`] when the name does not end in `.png`, [`FigureError::Write`]
+    /// when the file cannot be created and [`FigureError::Encode`] when the PNG cannot be
+    /// encoded or written.
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), FigureError> {
         if self.columns == 0 || self.panel_size_px.0 == 0 || self.panel_size_px.1 == 0 {
             return Err(FigureError::InvalidLayout {
@@ -229,17 +249,33 @@ pub enum FigureError {
     /// No font could be found or registered.
     #[error(transparent)]
     Font(#[from] FontError),
-    /// The PNG file could not be written.
-    #[error("cannot write figure {}: {message}", path.display())]
+    /// The file name does not end in `.png`.
+    #[error("cannot write figure {}: the file name must end in .png", path.display())]
+    NotPng {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The PNG file cannot be created (a missing directory, no permission).
+    #[error("cannot write figure {}: {source}", path.display())]
     Write {
         /// The file.
         path: PathBuf,
-        /// The underlying error.
-        message: String,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The image cannot be encoded as PNG or written to its file.
+    #[error("cannot write figure {}: {source}", path.display())]
+    Encode {
+        /// The file.
+        path: PathBuf,
+        /// The bitmap backend's error.
+        #[source]
+        source: DrawingErrorKind<BitMapBackendError>,
     },
     /// plotters failed while drawing.
     #[error("plotting backend error: {0}")]
-    Backend(String),
+    Backend(#[source] DrawingAreaErrorKind<BitMapBackendError>),
     /// An explicit axis range is not finite, empty or reversed, or not positive on a
     /// logarithmic axis.
     #[error("panel {panel:?}: invalid {axis} range {lo}..{hi}")]
