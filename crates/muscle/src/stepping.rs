@@ -171,12 +171,12 @@ pub const MANY_RUN_STEPS: f64 = 1e8;
 /// ```
 pub fn check_run_length(dt_s: f64, span_s: f64, what: &str) -> Result<Option<String>, String> {
     let steps = span_s / dt_s;
-    if !(steps >= 1.0 - 1e-9) {
+    if steps.is_nan() || steps < 1.0 - 1e-9 {
         return Err(format!(
             "a time step of {dt_s} s is longer than {what} ({span_s} s): no step would be taken"
         ));
     }
-    if !(steps <= MAX_RUN_STEPS) {
+    if steps > MAX_RUN_STEPS {
         return Err(format!(
             "{steps:.3e} steps of {dt_s} s over {what} ({span_s} s): more than {MAX_RUN_STEPS:e}, \
              a run that would not finish in a day on one core"

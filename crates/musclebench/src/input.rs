@@ -122,10 +122,7 @@ pub fn read_input(path: &Path) -> Result<Trajectory, InputError> {
     let header = reader.headers().map_err(csv_error)?.clone();
     for name in ["time_s", "path_length_m", "activation", "excitation"] {
         if header.iter().filter(|h| *h == name).count() > 1 {
-            return Err(InputError::DuplicateColumn {
-                file,
-                column: name,
-            });
+            return Err(InputError::DuplicateColumn { file, column: name });
         }
     }
     let find = |name: &str| header.iter().position(|h| h == name);

@@ -56,5 +56,8 @@ fn a_duration_of_part_steps_warns() {
     );
     assert!(warnings[0].contains("stops at 13.38"), "{}", warnings[0]);
     // 13.38 s is 13380 steps of 1 ms (13379.999999999998 in f64): no warning.
-    assert_eq!(SceneFile::load(SCENE).expect("loads").warnings(), Vec::<String>::new());
+    assert_eq!(
+        SceneFile::load(SCENE).expect("loads").warnings(),
+        Vec::<String>::new()
+    );
 }
