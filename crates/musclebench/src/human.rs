@@ -12,6 +12,8 @@ use human_scene::{ControlMode, ControlSettings, RunResult, RunSpec};
 use muscle::ModelId;
 use serde_json::{Map, Value, json};
 
+use crate::output::{OutputDir, OutputError};
+
 /// The four scenes of `scenes/human/`, in report order.
 pub const HUMAN_SCENES: [&str; 4] = ["sled_2g5", "sled_5g", "fall_sideways", "fall_backward"];
 
@@ -60,6 +62,9 @@ pub enum HumanError {
     /// `--record` in a build without Rerun.
     #[error("--record: this musclebench was built without the `rerun` feature")]
     NoRerun,
+    /// The output cannot be prepared or put in place.
+    #[error(transparent)]
+    Place(#[from] OutputError),
     /// An unknown scene name.
     #[error("unknown human scene `{0}` (known: sled_2g5, sled_5g, fall_sideways, fall_backward)")]
     UnknownScene(String),
@@ -78,6 +83,16 @@ pub struct FailedRun {
     pub message: String,
 }
 
+impl FailedRun {
+    /// `<scene> <model> <control>: <error>`, as stderr and `run_info.json` list it.
+    pub fn line(&self) -> String {
+        format!(
+            "{} {} {}: {}",
+            self.scene, self.model, self.control, self.message
+        )
+    }
+}
+
 /// What a finished `musclebench human` produced.
 #[derive(Debug)]
 pub struct HumanReport {
@@ -85,13 +100,15 @@ pub struct HumanReport {
     pub results: Vec<RunResult>,
     /// The runs that failed.
     pub failed: Vec<FailedRun>,
-    /// The files written.
+    /// The files written, `summary.json`, then `run_info.json` last.
     pub files: Vec<PathBuf>,
     /// Wall time, s.
     pub wall_time_s: f64,
 }
 
-/// Runs every scene × model × control and writes the outputs.
+/// Runs every scene × model × control and writes the outputs, all at once when every run has
+/// ended ([`crate::output`]); a run that failed is listed in `summary.json`, `report.md` and
+/// `run_info.json` and in [`HumanReport::failed`].
 pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
     let started = std::time::Instant::now();
     let root = benchmark::trial::workspace_root();
@@ -125,6 +142,8 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             }
         }
     }
+    let output = OutputDir::prepare(&options.out, "human", &[root.join("scenes/human")])?;
+    let out = output.staging();
     let threads = if options.threads == 0 {
         std::thread::available_parallelism().map_or(1, usize::from)
     } else {
@@ -145,7 +164,7 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             bar.set_position(done as u64);
         }
     };
-    let recordings = options.out.join("recordings");
+    let recordings = out.join("recordings");
     let factory = recorder_factory(&recordings, options.record)?;
     let outcomes = run_all_observed(&plan, threads, &progress, factory.as_deref());
     if let Some(bar) = bar {
@@ -168,36 +187,33 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             }),
         }
     }
-    let mut files = Vec::new();
     for r in &results {
-        let file = options.out.join("human").join(&r.scene).join(format!(
+        let file = out.join("human").join(&r.scene).join(format!(
             "{}_{}.csv",
             r.model.name(),
             r.control.name()
         ));
         write_file(&file, &series_csv(r))?;
-        files.push(file);
     }
     let summary = summary_json(&results, &failed, &options.settings);
-    let file = options.out.join("summary.json");
     write_file(
-        &file,
+        &out.join("summary.json"),
         &serde_json::to_string_pretty(&summary).unwrap_or_default(),
     )?;
-    files.push(file);
     for (name, figure) in figures(&results) {
-        let file = options.out.join(format!("{name}.png"));
+        let file = out.join(format!("{name}.png"));
         figure
             .save_png(&file)
             .map_err(|source| HumanError::Figure {
-                file: file.clone(),
+                file: output.final_path(&file),
                 source,
             })?;
-        files.push(file);
     }
-    let file = options.out.join("report.md");
-    write_file(&file, &report(&results, &failed, &options.settings))?;
-    files.push(file);
+    write_file(
+        &out.join("report.md"),
+        &report(&results, &failed, &options.settings),
+    )?;
+    let files = output.commit(&failed.iter().map(FailedRun::line).collect::<Vec<_>>())?;
     Ok(HumanReport {
         results,
         failed,

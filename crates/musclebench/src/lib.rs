@@ -8,7 +8,9 @@
 //! * [`human`]: the human-body sled and fall scenes (`musclebench human`);
 //! * [`moment_arms`]: the muscles' moment arms about a joint coordinate over a range
 //!   (`musclebench moment-arms`);
-//! * [`validity`]: how the commands report muscles that left their model's range.
+//! * [`validity`]: how the commands report muscles that left their model's range;
+//! * [`output`]: how every command writes its results (all at once when complete, never over
+//!   its inputs, `run_info.json`).
 //!
 //! ```no_run
 //! use musclebench::simulate::{SimulateOptions, simulate};
@@ -30,6 +32,7 @@ pub mod human;
 pub mod input;
 pub mod moment_arms;
 pub mod options;
+pub mod output;
 pub mod run;
 pub mod scene;
 pub mod simulate;

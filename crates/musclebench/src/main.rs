@@ -229,6 +229,10 @@ enum Init {
 /// The exit code of an internal error (a panic): `EX_SOFTWARE` of BSD's sysexits.
 const EXIT_INTERNAL_ERROR: i32 = 70;
 
+/// Exit status of a command that finished and wrote its outputs but some of whose runs failed
+/// (listed on stderr, in the report and in `run_info.json`).
+const SOME_FAILED: u8 = 3;
+
 fn main() -> ExitCode {
     // A panic is a bug whatever the input: one line asking for a report, and exit code 70
     // (the default hook's backtrace hint and exit code 101 would read as a normal failure).
@@ -246,11 +250,15 @@ fn main() -> ExitCode {
             "musclebench: internal error{location}: {message} (this is a bug: please report it \
              with the command line that caused it)"
         );
-        std::process::exit(EXIT_INTERNAL_ERROR);
+        musclebench::output::remove_pending_outputs_and_exit(EXIT_INTERNAL_ERROR);
     }));
     let cli = Cli::parse();
+    if let Err(e) = musclebench::output::handle_signals() {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
     match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(error) => {
             eprintln!("error: {}", error_line(error.as_ref()));
             ExitCode::FAILURE
@@ -278,7 +286,8 @@ fn error_line(error: &(dyn std::error::Error + 'static)) -> String {
     line
 }
 
-fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+/// Runs the command: `SUCCESS`, or [`SOME_FAILED`] where some of its runs failed.
+fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match cli.command {
         Command::Human {
             out,
@@ -323,21 +332,26 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
             for f in &report.failed {
-                eprintln!(
-                    "run failed: {} {} {}: {}",
-                    f.scene, f.model, f.control, f.message
-                );
+                eprintln!("run failed: {}", f.line());
             }
             println!(
-                "{} runs ({} failed) in {:.1} s; wrote {}/summary.json, {}/report.md and {} other files",
+                "{} runs ({} failed) in {:.1} s; wrote {}/summary.json, report.md, run_info.json and {} other files",
                 report.results.len() + report.failed.len(),
                 report.failed.len(),
                 report.wall_time_s,
                 out.display(),
-                out.display(),
-                report.files.len().saturating_sub(2)
+                report.files.len().saturating_sub(3)
             );
-            Ok(())
+            if report.failed.is_empty() {
+                Ok(ExitCode::SUCCESS)
+            } else {
+                eprintln!(
+                    "{} of {} runs failed",
+                    report.failed.len(),
+                    report.results.len() + report.failed.len()
+                );
+                Ok(ExitCode::from(SOME_FAILED))
+            }
         }
         Command::Run {
             experiment,
@@ -370,14 +384,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 ),
             }
             println!(
-                "{} trials in {:.1} s; wrote {}/summary.json, {}/report.md and {} other files",
+                "{} trials in {:.1} s; wrote {}/summary.json, report.md, run_info.json and {} other files",
                 report.summary.trials,
                 report.wall_time_s,
                 out.display(),
-                out.display(),
-                report.summary.files.len().saturating_sub(2)
+                report.summary.files.len().saturating_sub(3)
             );
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
         Command::Simulate {
             model,
@@ -411,7 +424,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 summary.rows,
                 out.display()
             );
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
         Command::MomentArms {
             scene,
@@ -444,7 +457,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 summary.rows,
                 file_list(&summary.files)
             );
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
         Command::Scene {
             file,
@@ -471,7 +484,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 summary.steps,
                 file_list(&summary.files)
             );
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
     }
 }

@@ -9,10 +9,11 @@
 //! ([`rapier_actuator::moment_arm`]). A hinge's coordinate is named as the joint, a ball joint's
 //! three rotations `<joint>.z`, `<joint>.x`, `<joint>.y`.
 //!
-//! Files written in the output directory (each written under a temporary name, then renamed):
+//! Files written in the output directory (all at once when complete, [`crate::output`]):
 //! * `moment_arms.csv`: `muscle,coordinate,coordinate_rad,length_m,moment_arm_m`, the rows of
 //!   each muscle in turn, by increasing step;
-//! * `moment_arms.png`: moment arm against the coordinate, one line per muscle.
+//! * `moment_arms.png`: moment arm against the coordinate, one line per muscle;
+//! * `run_info.json`: the command line, version, time and files ([`crate::output`]).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -24,6 +25,8 @@ use rapier_actuator::moment_arm::AxisMotion;
 use rapier_actuator::{
     BodyPoses, JointTree, MomentArmError, MusclePath, PathKinematics, Scene, SceneError, SceneFile,
 };
+
+use crate::output::{OutputDir, OutputError};
 
 /// What to compute and where to write it.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,6 +102,9 @@ pub enum MomentArmsError {
     /// A range or step count that cannot be used.
     #[error("{0}")]
     BadRange(String),
+    /// The output cannot be prepared or put in place.
+    #[error(transparent)]
+    Place(#[from] OutputError),
     /// An output file could not be written.
     #[error("{file}: cannot write: {source}", file = file.display())]
     Output {
@@ -191,6 +197,8 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
         ));
     }
     let model = load(&options.scene)?;
+    let output = OutputDir::prepare(&options.out, "moment-arms", &[options.scene.clone()])?;
+    let out = output.staging();
     let coordinate = model.tree.coordinate(&options.coordinate)?;
     let mut base = model.poses.clone();
     if options.zero_pose {
@@ -247,10 +255,6 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
             results[m].push(path.moment_arm(name, &axis, |h| poses.get(h), &mut scratch)?);
         }
     }
-    std::fs::create_dir_all(&options.out).map_err(|source| MomentArmsError::Output {
-        file: options.out.clone(),
-        source,
-    })?;
     let mut csv = String::from("muscle,coordinate,coordinate_rad,length_m,moment_arm_m\n");
     for ((name, _), rows) in dependent.iter().zip(&results) {
         for (value, r) in values.iter().zip(rows) {
@@ -261,14 +265,11 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
             );
         }
     }
-    let csv_file = options.out.join("moment_arms.csv");
-    let temporary = options.out.join(".moment_arms.csv.tmp");
-    std::fs::write(&temporary, csv)
-        .and_then(|()| std::fs::rename(&temporary, &csv_file))
-        .map_err(|source| MomentArmsError::Output {
-            file: csv_file.clone(),
-            source,
-        })?;
+    let csv_file = out.join("moment_arms.csv");
+    std::fs::write(&csv_file, csv).map_err(|source| MomentArmsError::Output {
+        file: output.final_path(&csv_file),
+        source,
+    })?;
     let mut panel = Panel::new(
         format!(
             "{}{}",
@@ -304,22 +305,17 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
         1,
         vec![panel],
     );
-    let png_file = options.out.join("moment_arms.png");
-    let temporary = options.out.join(".moment_arms.tmp.png");
+    let png_file = out.join("moment_arms.png");
     figure
-        .save_png(&temporary)
+        .save_png(&png_file)
         .map_err(|source| MomentArmsError::Figure {
-            file: png_file.clone(),
+            file: output.final_path(&png_file),
             source,
         })?;
-    std::fs::rename(&temporary, &png_file).map_err(|source| MomentArmsError::Output {
-        file: png_file.clone(),
-        source,
-    })?;
     Ok(MomentArmSummary {
         muscles: dependent.iter().map(|(n, _)| n.clone()).collect(),
         rows: dependent.len() * values.len(),
-        files: vec![csv_file, png_file],
+        files: output.commit(&[])?,
     })
 }
 

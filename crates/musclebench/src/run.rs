@@ -15,6 +15,8 @@ use benchmark::runner::{RunOptions, RunSummary, run_benchmark_observed};
 use benchmark::trial::{ObserverFactory, ProjectPaths, workspace_root};
 use muscle::ModelId;
 
+use crate::output::{OutputDir, OutputError};
+
 /// What `musclebench run` was asked to do.
 #[derive(Debug, Clone)]
 pub struct BenchmarkOptions {
@@ -52,12 +54,16 @@ pub enum RunError {
     /// `--record` in a build without Rerun.
     #[error("--record: this musclebench was built without the `rerun` feature")]
     NoRerun,
+    /// The output cannot be prepared or put in place.
+    #[error(transparent)]
+    Place(#[from] OutputError),
 }
 
 /// What a finished run reports.
 #[derive(Debug, Clone)]
 pub struct RunReport {
-    /// The runner's summary.
+    /// The runner's summary; its files are where they now are, `summary.json`, then
+    /// `run_info.json` last.
     pub summary: RunSummary,
     /// Where the data were found, or why not.
     pub data: DataLocation,
@@ -65,7 +71,8 @@ pub struct RunReport {
     pub wall_time_s: f64,
 }
 
-/// Runs the benchmark as `options` say.
+/// Runs the benchmark as `options` say; the output folder gets its files all at once when
+/// every trial has succeeded ([`crate::output`]).
 pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
     let started = Instant::now();
     let root = workspace_root();
@@ -87,6 +94,12 @@ pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
     if chosen.is_empty() {
         return Err(RunError::UnknownExperiment(options.experiment.clone()));
     }
+    let paths = ProjectPaths::in_workspace(&root);
+    let mut inputs = vec![paths.models_dir.clone(), paths.rig_urdf.clone()];
+    if let DataLocation::Found { dir, .. } = &data {
+        inputs.push(dir.clone());
+    }
+    let output = OutputDir::prepare(&options.out, "run", &inputs)?;
     let threads = if options.threads == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     } else {
@@ -100,9 +113,9 @@ pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
             Scope::Full
         },
         threads,
-        out_dir: options.out.clone(),
+        out_dir: output.staging().to_path_buf(),
         data: data.clone(),
-        paths: ProjectPaths::in_workspace(&root),
+        paths,
     };
     let bar = options.progress_bar.then(|| {
         let bar = indicatif::ProgressBar::new(0);
@@ -120,12 +133,14 @@ pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
             bar.set_position(done as u64);
         }
     };
-    let recordings = options.out.join("recordings");
+    let recordings = output.staging().join("recordings");
     let recorder = recorder_factory(&recordings, options.record)?;
-    let summary = run_benchmark_observed(&chosen, &run_options, &progress, recorder.as_deref())?;
+    let mut summary =
+        run_benchmark_observed(&chosen, &run_options, &progress, recorder.as_deref())?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    summary.files = output.commit(&[])?;
     Ok(RunReport {
         summary,
         data,

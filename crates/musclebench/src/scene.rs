@@ -17,6 +17,8 @@ use muscle::ModelOptions;
 use rapier_actuator::skeleton::JointKind;
 use rapier_actuator::{Scene, SceneError, SceneFile, ValidityRecord};
 
+use crate::output::{OutputDir, OutputError, OutputFile};
+
 /// What a finished scene run reports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneSummary {
@@ -50,6 +52,9 @@ pub enum SceneRunError {
         /// The recording's file.
         file: PathBuf,
     },
+    /// The output cannot be prepared or put in place.
+    #[error(transparent)]
+    Place(#[from] OutputError),
     /// An output file could not be written.
     #[error("{file}: cannot write: {source}")]
     Output {
@@ -67,7 +72,8 @@ struct Table {
 }
 
 /// Runs the scene at `scene_file` and writes its probes into `out_dir` (created if needed),
-/// and, with `record`, a Rerun recording of every recorded step into that file.
+/// and, with `record`, a Rerun recording of every recorded step into that file; both appear
+/// only when the run succeeded ([`crate::output`]), with `run_info.json` beside `summary.json`.
 /// `progress` is called after every rigid step with (steps done, total steps).
 pub fn run_scene(
     scene_file: &Path,
@@ -77,11 +83,18 @@ pub fn run_scene(
     mut progress: impl FnMut(usize, usize),
 ) -> Result<SceneSummary, SceneRunError> {
     let file = SceneFile::load(scene_file)?;
+    let inputs = scene_inputs(scene_file, &file);
     let mut scene = Scene::build(file, options)?;
-    let recorder = match record {
+    let output = OutputDir::prepare(out_dir, "scene", &inputs)?;
+    let record_file = record
+        .map(|path| OutputFile::prepare(path, &inputs))
+        .transpose()?;
+    let recorder = match &record_file {
         None => None,
-        Some(path) => Some(Recorder::start(path, &scene)?),
+        Some((file, _)) => Some(Recorder::start(file.temporary(), &scene)?),
     };
+    let staging = output.staging().to_path_buf();
+    let out_dir = staging.as_path();
     let probes = scene.file().probes.clone();
     let mut muscles: Vec<(String, Table)> = Vec::new();
     for name in &probes.muscles {
@@ -155,10 +168,6 @@ pub fn run_scene(
     if let Some(r) = recorder {
         r.finish()?;
     }
-    std::fs::create_dir_all(out_dir).map_err(|source| SceneRunError::Output {
-        file: out_dir.to_path_buf(),
-        source,
-    })?;
     let validity: Vec<(String, ValidityRecord)> = scene
         .muscles()
         .iter()
@@ -172,7 +181,6 @@ pub fn run_scene(
         file: out_dir.join("summary.json"),
         text: serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n",
     };
-    let mut files = Vec::new();
     for (_, table) in muscles
         .iter()
         .chain(&bodies)
@@ -183,13 +191,23 @@ pub fn run_scene(
             file: table.file.clone(),
             source,
         })?;
-        files.push(table.file.clone());
     }
+    if let Some((file, _)) = record_file {
+        file.commit()?;
+    }
+    let files = output.commit(&[])?;
     Ok(SceneSummary {
         steps: total,
         files,
         validity,
     })
+}
+
+/// The files a scene reads: itself, its URDF and its muscles' parameter files.
+fn scene_inputs(scene_file: &Path, file: &SceneFile) -> Vec<PathBuf> {
+    let mut inputs = vec![scene_file.to_path_buf(), file.urdf.clone()];
+    inputs.extend(file.muscles.iter().map(|m| m.parameters.clone()));
+    inputs
 }
 
 fn record_probes(

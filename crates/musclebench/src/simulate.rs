@@ -9,6 +9,7 @@ use muscle::stepping::ReferenceStepping;
 use muscle::{ModelId, ModelOptions, Registry};
 
 use crate::input::{InputError, read_input};
+use crate::output::{OutputError, OutputFile};
 
 /// What to simulate.
 #[derive(Debug, Clone)]
@@ -77,19 +78,9 @@ pub enum SimulateError {
         #[source]
         source: muscle::ModelError,
     },
-    /// The output's directory, or a temporary file in it, could not be created.
-    #[error("{file}: cannot write: cannot create {what} {}: {source}", directory.display())]
-    Directory {
-        /// The output file.
-        file: PathBuf,
-        /// Its directory.
-        directory: PathBuf,
-        /// `the directory` or `a file in`.
-        what: &'static str,
-        /// The operating system's error.
-        #[source]
-        source: std::io::Error,
-    },
+    /// The output cannot be prepared or put in place.
+    #[error(transparent)]
+    Place(#[from] OutputError),
     /// The output could not be written.
     #[error("{file}: cannot write: {source}")]
     Output {
@@ -103,8 +94,10 @@ pub enum SimulateError {
 
 /// Runs the simulation and writes the output file (creating its directory if needed). The
 /// output appears only when the whole run succeeded: rows go to a temporary file beside it,
-/// renamed at the end.
+/// renamed at the end ([`OutputFile`]); an output that is one of the inputs is refused first.
 pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateError> {
+    let inputs = [options.params.clone(), options.input.clone()];
+    let (output, temporary) = OutputFile::prepare(&options.out, &inputs)?;
     let tables = Registry::builtin().including(options.model);
     let file = ParameterFile::load_in(&options.params, &tables)?;
     let mut model = options.model.build(&file, &options.model_options)?;
@@ -128,22 +121,6 @@ pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateEr
         file: options.out.clone(),
         source,
     };
-    let directory = match options.out.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let directory_error = |what, source| SimulateError::Directory {
-        file: options.out.clone(),
-        directory: directory.clone(),
-        what,
-        source,
-    };
-    std::fs::create_dir_all(&directory).map_err(|e| directory_error("the directory", e))?;
-    let temporary = tempfile::Builder::new()
-        .prefix(".musclebench-")
-        .suffix(".csv.partial")
-        .tempfile_in(&directory)
-        .map_err(|e| directory_error("a file in", e))?;
     let mut writer = std::io::BufWriter::new(temporary);
     write_header(&mut writer, model.state_names()).map_err(output_error)?;
 
@@ -189,12 +166,11 @@ pub fn simulate(options: &SimulateOptions) -> Result<SimulateSummary, SimulateEr
     if let Some(e) = write_failure {
         return Err(output_error(e));
     }
-    let temporary = writer
+    let file = writer
         .into_inner()
         .map_err(|e| output_error(e.into_error()))?;
-    temporary
-        .persist(&options.out)
-        .map_err(|e| output_error(e.error))?;
+    drop(file);
+    output.commit()?;
     Ok(SimulateSummary {
         dt_s,
         steps: stepping.last_step(&trajectory),
