@@ -197,7 +197,11 @@ pub fn moment_arms(options: &MomentArmOptions) -> Result<MomentArmSummary, Momen
         ));
     }
     let model = load(&options.scene)?;
-    let output = OutputDir::prepare(&options.out, "moment-arms", &[options.scene.clone()])?;
+    let output = OutputDir::prepare(
+        &options.out,
+        "moment-arms",
+        std::slice::from_ref(&options.scene),
+    )?;
     let out = output.staging();
     let coordinate = model.tree.coordinate(&options.coordinate)?;
     let mut base = model.poses.clone();

@@ -64,6 +64,9 @@ pub enum OutputError {
         /// The input folder.
         input: PathBuf,
     },
+    /// The signal handler cannot be installed.
+    #[error("cannot install the handler of SIGINT and SIGTERM: {0}")]
+    Signals(#[source] std::io::Error),
     /// Another process is writing the same command's output into the same folder.
     #[error("{}: another `musclebench {command}` is writing into this folder", dir.display())]
     Busy {
@@ -128,7 +131,7 @@ pub fn handle_signals() -> Result<(), OutputError> {
     {
         use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
         let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
-            .map_err(io(Path::new("(signal handler)"), "install"))?;
+            .map_err(OutputError::Signals)?;
         std::thread::spawn(move || {
             if let Some(signal) = signals.forever().next() {
                 let list = pending();

@@ -8,7 +8,10 @@
 //!   orientation quaternion);
 //! * `joint_<name>.csv`: `time_s,coordinate_rad` or `time_s,coordinate_m`;
 //! * `summary.json`: `{"steps": n, "validity": {...}}`, the muscles whose model ran outside its
-//!   documented range (`validity.<muscle>.{steps_outside, first_time_s, kind}`, only those).
+//!   documented range (`validity.<muscle>.{steps_outside, first_time_s, kind}`, only those);
+//! * `run_info.json`: the command line, version, time and files ([`crate::output`]).
+//!
+//! They appear all at once when the run has succeeded ([`crate::output`]).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -1,7 +1,7 @@
 //! How the commands write their outputs (`musclebench::output`): exit codes of runs that
-//! failed, all-or-nothing folders under SIGINT, SIGTERM and SIGKILL, `run_info.json`, stale
-//! files removed and other commands' files kept, mode 0644, outputs that would overwrite inputs
-//! and folders that cannot be written refused before any work.
+//! failed, all-or-nothing folders and files under SIGINT, SIGTERM and SIGKILL, `run_info.json`,
+//! stale files removed and other commands' files kept, mode 0644, outputs that would overwrite
+//! inputs and folders that cannot be written refused before any work.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -500,4 +500,48 @@ fn an_unwritable_output_folder_is_refused_before_any_work() {
     ]);
     assert_eq!(output.status.code(), Some(1));
     assert!(started.elapsed() < Duration::from_secs(4), "did work first");
+}
+
+#[test]
+fn an_interrupted_simulate_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = workspace();
+    let out = dir.path().join("out.csv");
+    for signal in ["INT", "TERM"] {
+        // A step far below the model's: millions of steps, seconds of work.
+        let mut child = bin()
+            .args([
+                "simulate",
+                "--model",
+                "mat156",
+                "--params",
+                s(&root.join("models/catsoleus/hl2002.toml")),
+                "--input",
+                s(&root.join("examples/inputs/hl2002_stretch_9mm_9mmps_mat156.csv")),
+                "--dt",
+                "1e-7",
+                "--out",
+                s(&out),
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let temporary = dir.path().join(".out.csv.musclebench-partial");
+        let started = Instant::now();
+        while !temporary.exists() {
+            assert!(started.elapsed() < Duration::from_secs(30), "no temporary");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        std::thread::sleep(Duration::from_millis(100));
+        assert!(child.try_wait().unwrap().is_none(), "finished too soon");
+        let sent = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(sent.success());
+        assert!(!child.wait().unwrap().success());
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert!(left.is_empty(), "SIG{signal} left {left:?}");
+    }
 }
