@@ -123,6 +123,17 @@ fn forget(temporary: &Path) -> Option<Pending> {
     Some(list.swap_remove(index))
 }
 
+/// Removes every output in progress in this process (staging folders, temporary files, the
+/// folders created for them), after waiting for a commit in progress to finish, and exits with
+/// `code` without unwinding: for a signal, or a panic hook that exits.
+pub fn remove_pending_outputs_and_exit(code: i32) -> ! {
+    let list = pending();
+    for p in list.iter() {
+        clean_up(p);
+    }
+    std::process::exit(code)
+}
+
 /// Installs the handler of SIGINT, SIGTERM and SIGHUP: it waits for a commit in progress to
 /// finish, removes every output in progress (staging folders, temporary files, the folders
 /// created for them), says so on stderr and exits with 128 + the signal's number.
@@ -134,12 +145,8 @@ pub fn handle_signals() -> Result<(), OutputError> {
             .map_err(OutputError::Signals)?;
         std::thread::spawn(move || {
             if let Some(signal) = signals.forever().next() {
-                let list = pending();
-                for p in list.iter() {
-                    clean_up(p);
-                }
                 eprintln!("interrupted: no output written, earlier results left as they were");
-                std::process::exit(128 + signal);
+                remove_pending_outputs_and_exit(128 + signal);
             }
         });
     }
