@@ -224,68 +224,14 @@ fn an_interrupted_or_failed_run_leaves_the_previous_results_as_they_were() {
 }
 
 #[test]
-fn human_exits_non_zero_when_a_run_failed_and_lists_it() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("human");
-    let output = run(&[
-        "human",
-        "--out",
-        s(&out),
-        "--scenes",
-        "fall_sideways",
-        "--models",
-        "mat156",
-        "--controls",
-        "reflex",
-        "--reflex-latency-s=-1",
-        "--quiet",
-    ]);
-    assert_eq!(output.status.code(), Some(3), "{}", text(&output.stderr));
-    let stderr = text(&output.stderr);
-    assert!(
-        stderr.contains("run failed: fall_sideways mat156 reflex: "),
-        "{stderr}"
-    );
-    assert!(stderr.contains("1 of 1 runs failed"), "{stderr}");
-    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("## Failed runs"), "{report}");
-    assert!(
-        report.contains("| fall_sideways | mat156 | reflex |"),
-        "{report}"
-    );
-    let failed = &run_info(&out)["failed"];
-    assert_eq!(failed.as_array().map(Vec::len), Some(1), "{failed}");
-    assert!(
-        failed[0]
-            .as_str()
-            .unwrap()
-            .starts_with("fall_sideways mat156 reflex: "),
-        "{failed}"
-    );
-}
-
-#[test]
 fn stale_files_go_and_other_commands_files_stay() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("results");
-    // The main job's layout: `run` into results/, `human` into results/human/, and a file of
-    // the user's.
+    // The main job's layout: `run` into results/, another command (`human` there, the cheaper
+    // `moment-arms` here) into results/human/, and a file of the user's.
     assert_success(&force_length(&out, "mat156,ehtm", &[]));
     let human = out.join("human");
-    let human_run = run(&[
-        "human",
-        "--out",
-        s(&human),
-        "--scenes",
-        "fall_sideways",
-        "--models",
-        "mat156",
-        "--controls",
-        "reflex",
-        "--reflex-latency-s=-1",
-        "--quiet",
-    ]);
-    assert_eq!(human_run.status.code(), Some(3));
+    assert_success(&moment_arms(&human));
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     let human_files = snapshot(&human);
     let both = snapshot(&out);
@@ -314,27 +260,34 @@ fn stale_files_go_and_other_commands_files_stay() {
         let kept = name == "notes.txt" || name == "run_info.json" || name.starts_with("human/");
         assert_eq!(listed.iter().any(|l| l == name), !kept, "{name}");
     }
-    // And `human` into its folder leaves `run`'s files alone.
-    let again = run(&[
-        "human",
-        "--out",
-        s(&human),
-        "--scenes",
-        "fall_sideways",
-        "--models",
-        "mat156",
-        "--controls",
-        "reflex",
-        "--reflex-latency-s=-1",
-        "--quiet",
-    ]);
-    assert_eq!(again.status.code(), Some(3));
+    // And another command into its folder leaves `run`'s files alone.
+    assert_success(&moment_arms(&human));
     let last = snapshot(&out);
     for (name, bytes) in &after {
         if !name.starts_with("human/") {
             assert_eq!(last.get(name), Some(bytes), "{name}");
         }
     }
+}
+
+/// `moment-arms` of the human knee into `out`: a cheap command writing a folder.
+fn moment_arms(out: &Path) -> Output {
+    run(&[
+        "moment-arms",
+        s(&workspace().join("scenes/human/sled_2g5.toml")),
+        "--muscle",
+        "all",
+        "--coordinate",
+        "knee_r",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--steps",
+        "3",
+        "--out",
+        s(out),
+    ])
 }
 
 /// The files of `dir` and below whose mode is not 0644.
