@@ -147,3 +147,83 @@ fn unparsable_xml_is_an_error_with_its_source() {
     assert!(error.to_string().contains("not a valid URDF"), "{error}");
     assert!(std::error::Error::source(&error).is_some());
 }
+
+/// The benchmark rig with `from` replaced by `to` (found by the parser property tests of
+/// `musclebench`: each was accepted, the non-finite ones making every pose NaN).
+fn rig_with(from: &str, to: &str) -> String {
+    let rig = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/benchmark/rig.urdf"
+    ))
+    .expect("the rig reads");
+    assert!(rig.contains(from), "the rig has {from}");
+    rig.replacen(from, to, 1)
+}
+
+#[test]
+fn origins_axes_limits_and_shapes_must_be_meaningful() {
+    load(&rig_with("", "")).expect("the rig loads");
+    let cases = [
+        (
+            r#"<origin xyz="0 0 0" rpy="0 0 0"/>"#,
+            r#"<origin xyz="nan 0 0" rpy="0 0 0"/>"#,
+            r#"joint `slide`: <origin xyz="NaN 0 0">: an origin must be finite"#,
+        ),
+        (
+            r#"<origin xyz="0 0 0" rpy="0 0 0"/>"#,
+            r#"<origin xyz="0 0 0" rpy="0 inf 0"/>"#,
+            r#"joint `slide`: <origin rpy="0 inf 0">"#,
+        ),
+        (
+            r#"<origin xyz="0.005 0 0"/>"#,
+            r#"<origin xyz="0.005 -inf 0"/>"#,
+            r#"link `carriage` <collision> 0: <origin xyz="0.005 -inf 0">"#,
+        ),
+        (
+            r#"<box size="0.01 0.02 0.02"/>"#,
+            r#"<box size="0.01 -0.02 0.02"/>"#,
+            "link `carriage` <collision> 0: <box> size = -0.02: a collision shape's sizes must \
+             be finite and positive",
+        ),
+        (
+            r#"<box size="0.01 0.02 0.02"/>"#,
+            r#"<box size="0.01 NaN 0.02"/>"#,
+            "<box> size = NaN",
+        ),
+        (
+            r#"<axis xyz="1 0 0"/>"#,
+            r#"<axis xyz="0 0 0"/>"#,
+            r#"joint `slide`: <axis xyz="0 0 0">: a joint's axis must be finite and not zero"#,
+        ),
+        (
+            r#"<axis xyz="1 0 0"/>"#,
+            r#"<axis xyz="1 nan 0"/>"#,
+            r#"<axis xyz="1 NaN 0">"#,
+        ),
+        (
+            r#"lower="-0.06" upper="0.06""#,
+            r#"lower="0.06" upper="-0.06""#,
+            r#"joint `slide`: <limit lower="0.06" upper="-0.06">: limits must be finite with lower <= upper"#,
+        ),
+        (
+            r#"lower="-0.06" upper="0.06""#,
+            r#"lower="-inf" upper="0.06""#,
+            r#"<limit lower="-inf" upper="0.06">"#,
+        ),
+        (
+            r#"effort="1000""#,
+            r#"effort="-0.5""#,
+            r#"<limit effort="-0.5">: a limit's effort must be finite and non-negative"#,
+        ),
+        (
+            r#"velocity="1""#,
+            r#"velocity="-1""#,
+            r#"<limit velocity="-1">"#,
+        ),
+    ];
+    for (from, to, expected) in cases {
+        let message = refused(&rig_with(from, to));
+        assert!(message.contains(expected), "{to}: {message}");
+        assert!(message.contains("body.urdf: "), "{message}");
+    }
+}

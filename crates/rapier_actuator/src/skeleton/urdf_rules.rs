@@ -10,6 +10,12 @@
 //!   must be 0 too. A link with mass has an inertia matrix whose principal moments are finite
 //!   and positive and satisfy the triangle inequality (each at most the sum of the other two,
 //!   as for every physical body), to a relative tolerance of [`TRIANGLE_TOLERANCE`].
+//! * Every origin (of a joint, an inertial, a collision shape) has finite `xyz` and `rpy`; a
+//!   collision shape's sizes are finite and positive (a capsule's length may be 0, a mesh's
+//!   scale is finite).
+//! * A revolute, continuous, prismatic or planar joint's axis is finite and not zero; a
+//!   revolute or prismatic joint's limits are finite with `lower <= upper`, its `effort` and
+//!   `velocity` finite and non-negative.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -38,8 +44,16 @@ pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonE
                 "the name is used by two links".to_string(),
             ));
         }
-        check_inertial(&link.inertial)
+        check_origin(&link.inertial.origin)
+            .and_then(|()| check_inertial(&link.inertial))
             .map_err(|problem| invalid(format!("link `{}` <inertial>", link.name), problem))?;
+        for (k, collision) in link.collision.iter().enumerate() {
+            check_origin(&collision.origin)
+                .and_then(|()| check_geometry(&collision.geometry))
+                .map_err(|problem| {
+                    invalid(format!("link `{}` <collision> {k}", link.name), problem)
+                })?;
+        }
     }
     let mut joint_names: HashMap<&str, ()> = HashMap::new();
     let mut parent_of: HashMap<&str, (&str, &str)> = HashMap::new();
@@ -51,6 +65,9 @@ pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonE
                 "the name is used by two joints".to_string(),
             ));
         }
+        check_origin(&joint.origin)
+            .and_then(|()| check_axis_and_limits(joint))
+            .map_err(|problem| invalid(element(), problem))?;
         for (role, link) in [("parent", &joint.parent.link), ("child", &joint.child.link)] {
             if !links.contains_key(link.as_str()) {
                 return Err(invalid(
@@ -95,6 +112,91 @@ pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonE
             return Err(invalid(
                 format!("joint `{}`", joint.name),
                 "the joints form a loop: a link is its own ancestor".to_string(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The rule for an `<origin>`: finite `xyz` and `rpy`; the problem in words otherwise.
+fn check_origin(origin: &urdf_rs::Pose) -> Result<(), String> {
+    for (name, values) in [("xyz", &origin.xyz), ("rpy", &origin.rpy)] {
+        if values.iter().any(|v| !v.is_finite()) {
+            let [a, b, c] = **values;
+            return Err(format!(
+                "<origin {name}=\"{a} {b} {c}\">: an origin must be finite"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The rule for a collision shape's sizes; the problem in words otherwise.
+fn check_geometry(geometry: &urdf_rs::Geometry) -> Result<(), String> {
+    use urdf_rs::Geometry;
+    let positive = |name: &str, value: f64| match value.is_finite() && value > 0.0 {
+        true => Ok(()),
+        false => Err(format!(
+            "{name} = {value}: a collision shape's sizes must be finite and positive"
+        )),
+    };
+    match geometry {
+        Geometry::Box { size } => size.iter().try_for_each(|&v| positive("<box> size", v)),
+        Geometry::Cylinder { radius, length } => {
+            positive("<cylinder> radius", *radius)?;
+            positive("<cylinder> length", *length)
+        }
+        Geometry::Capsule { radius, length } => {
+            positive("<capsule> radius", *radius)?;
+            match length.is_finite() && *length >= 0.0 {
+                true => Ok(()),
+                false => Err(format!(
+                    "<capsule> length = {length}: a capsule's length must be finite and \
+                     non-negative"
+                )),
+            }
+        }
+        Geometry::Sphere { radius } => positive("<sphere> radius", *radius),
+        Geometry::Mesh { scale, .. } => match scale {
+            Some(scale) if scale.iter().any(|v| !v.is_finite()) => {
+                let [a, b, c] = **scale;
+                Err(format!(
+                    "<mesh scale=\"{a} {b} {c}\">: a mesh's scale must be finite"
+                ))
+            }
+            _ => Ok(()),
+        },
+    }
+}
+
+/// The rules for a joint's axis and limits; the problem in words otherwise.
+fn check_axis_and_limits(joint: &urdf_rs::Joint) -> Result<(), String> {
+    use urdf_rs::JointType;
+    let has_axis = matches!(
+        joint.joint_type,
+        JointType::Revolute | JointType::Continuous | JointType::Prismatic | JointType::Planar
+    );
+    let [x, y, z] = *joint.axis.xyz;
+    if has_axis && !([x, y, z].iter().all(|v| v.is_finite()) && [x, y, z] != [0.0; 3]) {
+        return Err(format!(
+            "<axis xyz=\"{x} {y} {z}\">: a joint's axis must be finite and not zero"
+        ));
+    }
+    if !matches!(joint.joint_type, JointType::Revolute | JointType::Prismatic) {
+        return Ok(());
+    }
+    let limit = &joint.limit;
+    let (lower, upper) = (limit.lower, limit.upper);
+    if !(lower.is_finite() && upper.is_finite() && lower <= upper) {
+        return Err(format!(
+            "<limit lower=\"{lower}\" upper=\"{upper}\">: limits must be finite with lower <= \
+             upper"
+        ));
+    }
+    for (name, value) in [("effort", limit.effort), ("velocity", limit.velocity)] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(format!(
+                "<limit {name}=\"{value}\">: a limit's {name} must be finite and non-negative"
             ));
         }
     }
