@@ -384,7 +384,8 @@ impl Body {
     }
 
     /// Poses a freshly loaded body: the pelvis frame at `pelvis`, every joint at the angles of
-    /// `posture` (joints not listed at 0), zero velocity. `scene` names the file in errors.
+    /// `posture` (joints not listed at 0; a listed angle must lie in its joint's range of
+    /// `joints.toml`), zero velocity. `scene` names the file in errors.
     pub fn set_posture(
         &self,
         world: &mut PhysicsWorld,
@@ -442,6 +443,19 @@ impl Body {
                     ));
                 }
             };
+            if posture.contains_key(&joint.name) {
+                for (angle, [lower, upper]) in angles.iter().zip(&joint.ranges_rad) {
+                    if !(lower..=upper).contains(&angle) {
+                        return Err(error(
+                            format!("posture.{}", joint.name),
+                            format!(
+                                "angle {angle} rad is outside the joint's range [{lower}, \
+                                 {upper}] (joints.toml)"
+                            ),
+                        ));
+                    }
+                }
+            }
             for (k, &(dof, sign)) in joint.dofs.iter().enumerate().rev() {
                 let mut d = vec![0.0; ndofs];
                 d[dof] = (sign * angles[k]) as Real;
