@@ -225,6 +225,15 @@ impl HumanSceneFile {
             raw.duration_s > 0.0 && raw.duration_s <= 60.0,
             "(0, 60]",
         )?;
+        if (raw.duration_s / raw.time_step_s + 1e-9).floor() < 1.0 {
+            return Err(field(
+                "duration_s",
+                format!(
+                    "{:?} is shorter than one time step ({:?} s): the scene would take no step",
+                    raw.duration_s, raw.time_step_s
+                ),
+            ));
+        }
         if !(1..=100).contains(&raw.solver_iterations) {
             return Err(field(
                 "solver_iterations",
