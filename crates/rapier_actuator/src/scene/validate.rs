@@ -91,6 +91,16 @@ pub(super) fn scene_file(
     let gravity_m_per_s2 = top.numbers("gravity_m_per_s2", raw.gravity_m_per_s2, Bounds::Finite)?;
     let time_step_s = top.number("time_step_s", raw.time_step_s, Bounds::Within(1e-6, 0.1))?;
     let duration_s = top.number("duration_s", raw.duration_s, Bounds::Positive)?;
+    // The scene takes floor(duration / step) steps (as `Scene::total_steps` counts them).
+    if (duration_s / time_step_s + 1e-9).floor() < 1.0 {
+        return Err(top
+            .out_of_range(
+                "duration_s",
+                duration_s,
+                format!("[{time_step_s:?}, inf): a scene takes at least one time step"),
+            )
+            .into());
+    }
     top.number(
         "solver_iterations",
         raw.solver_iterations as f64,
