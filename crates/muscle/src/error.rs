@@ -21,6 +21,21 @@ pub enum ParamError {
         #[source]
         source: std::io::Error,
     },
+    /// A file that a field of the file names cannot be read (e.g. VEXAT's `curve_file`).
+    #[error("{file}: {table} `{field}` names {referenced}, which cannot be read: {source}")]
+    Unreadable {
+        /// The file holding the field.
+        file: PathBuf,
+        /// The table.
+        table: String,
+        /// The field.
+        field: String,
+        /// The file it names, as opened (the field's value joined to the file's folder).
+        referenced: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
     /// The file is not valid TOML.
     #[error("{file}: not valid TOML: {}", crate::params::one_line(&source.to_string()))]
     Syntax {

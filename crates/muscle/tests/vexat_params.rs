@@ -289,7 +289,11 @@ fn missing_curve_file() {
     let message = result.unwrap_err();
     let file = catsoleus("../vexat/curves_missing.toml");
     assert!(
-        message.starts_with(&format!("{}: cannot read: ", file.display())),
+        message.starts_with(&format!(
+            "{}: [vexat] `curve_file` names {}, which cannot be read: ",
+            catsoleus("test.toml").display(),
+            file.display()
+        )),
         "{message}"
     );
 }

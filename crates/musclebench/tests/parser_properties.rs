@@ -217,9 +217,8 @@ fn names_file(message: &str, file: &Path) -> Result<(), TestCaseError> {
 }
 
 /// Parses `text` as the parameter file `models/catsoleus/hl2002.toml` (so that the VEXAT curve
-/// file it names is found) and builds each built-in model from it. An error names the
-/// parameter file, except that a file it refers to (VEXAT's `curve_file`) which cannot be read
-/// is named itself.
+/// file it names is found) and builds each built-in model from it; an error names the
+/// parameter file.
 fn check_parameter_file(text: &str) -> Result<(), TestCaseError> {
     let path = workspace().join("models/catsoleus/hl2002.toml");
     let result = ParameterFile::parse(text, &path).and_then(|file| {
@@ -227,17 +226,32 @@ fn check_parameter_file(text: &str) -> Result<(), TestCaseError> {
             .iter()
             .try_for_each(|model| model.build(&file, &ModelOptions::default()).map(drop))
     });
-    match result {
-        Err(muscle::ParamError::Io { file, source }) => {
-            prop_assert!(
-                !file.starts_with(&path),
-                "the parameter file itself was read: {source}"
-            );
-        }
-        Err(e) => names_file(&e.to_string(), &path)?,
-        Ok(()) => {}
+    if let Err(e) = result {
+        names_file(&e.to_string(), &path)?;
     }
     Ok(())
+}
+
+/// A `curve_file` that cannot be read is an error naming the parameter file and the field
+/// (found by `parameter_file_mutated`: `curve_file = "/"` gave `/: cannot read: Is a
+/// directory`, which says neither).
+#[test]
+fn an_unreadable_curve_file_names_the_parameter_file_and_field() {
+    let path = workspace().join("models/catsoleus/hl2002.toml");
+    let text = committed("models/catsoleus/hl2002.toml");
+    let old = "curve_file = \"../vexat/curves_feline.toml\"";
+    assert!(text.contains(old));
+    let file = ParameterFile::parse(&text.replace(old, "curve_file = \"/\""), &path).unwrap();
+    let message = muscle::vexat::VexatParams::from_file(&file)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.starts_with(&format!(
+            "{}: [vexat] `curve_file` names /, which cannot be read: ",
+            path.display()
+        )),
+        "{message}"
+    );
 }
 
 /// The configuration of the properties: `cases` cases, failures reported, not saved.

@@ -166,7 +166,19 @@ impl VexatParams {
             .parent()
             .unwrap_or(Path::new(""))
             .join(curve_file);
-        let curves = VexatCurves::load(&curve_path)?;
+        let curves = VexatCurves::load(&curve_path).map_err(|e| match e {
+            ParamError::Io {
+                file: referenced,
+                source,
+            } => ParamError::Unreadable {
+                file: file.path().to_path_buf(),
+                table: "[vexat]".to_string(),
+                field: "curve_file".to_string(),
+                referenced,
+                source,
+            },
+            other => other,
+        })?;
         if curves.animal != animal {
             return Err(ParamError::WrongType {
                 file: curve_path,
