@@ -91,14 +91,13 @@ pub(super) fn scene_file(
     let gravity_m_per_s2 = top.numbers("gravity_m_per_s2", raw.gravity_m_per_s2, Bounds::Finite)?;
     let time_step_s = top.number("time_step_s", raw.time_step_s, Bounds::Within(1e-6, 0.1))?;
     let duration_s = top.number("duration_s", raw.duration_s, Bounds::Positive)?;
-    muscle::stepping::check_run_length(time_step_s, duration_s, "duration_s")
-        .map_err(|why| {
-            top.out_of_range(
-                "duration_s",
-                duration_s,
-                format!("the durations a run can take ({why})"),
-            )
-        })?;
+    muscle::stepping::check_run_length(time_step_s, duration_s, "duration_s").map_err(|why| {
+        top.out_of_range(
+            "duration_s",
+            duration_s,
+            format!("the durations a run can take ({why})"),
+        )
+    })?;
     top.number(
         "solver_iterations",
         raw.solver_iterations as f64,
