@@ -157,7 +157,7 @@ pub const MAX_RUN_STEPS: f64 = 1e11;
 /// Steps above which a run is legal but unusual (minutes to hours of work): callers warn.
 pub const MANY_RUN_STEPS: f64 = 1e8;
 
-/// What a run of `steps` steps of `dt_s` over `span_s` seconds (of `what`, e.g. `the input
+/// What a run in steps of `dt_s` over `span_s` seconds (of `what`, e.g. `the input
 /// record`) amounts to: an error when no step fits in the span or when there are more than
 /// [`MAX_RUN_STEPS`], a warning (`Ok(Some(..))`) above [`MANY_RUN_STEPS`] or for a step below
 /// 1 µs.
@@ -171,28 +171,38 @@ pub const MANY_RUN_STEPS: f64 = 1e8;
 /// ```
 pub fn check_run_length(dt_s: f64, span_s: f64, what: &str) -> Result<Option<String>, String> {
     let steps = span_s / dt_s;
+    let (dt, span) = (readable(dt_s), readable(span_s));
     if steps.is_nan() || steps < 1.0 - 1e-9 {
         return Err(format!(
-            "a time step of {dt_s} s is longer than {what} ({span_s} s): no step would be taken"
+            "a time step of {dt} s is longer than {what} ({span} s): no step would be taken"
         ));
     }
     if steps > MAX_RUN_STEPS {
         return Err(format!(
-            "{steps:.3e} steps of {dt_s} s over {what} ({span_s} s): more than {MAX_RUN_STEPS:e}, \
+            "{steps:.3e} steps of {dt} s over {what} ({span} s): more than {MAX_RUN_STEPS:e}, \
              a run that would not finish in a day on one core"
         ));
     }
     if steps > MANY_RUN_STEPS {
         return Ok(Some(format!(
-            "{steps:.3e} steps of {dt_s} s over {what} ({span_s} s): expect a long run"
+            "{steps:.3e} steps of {dt} s over {what} ({span} s): expect a long run"
         )));
     }
     if dt_s < 1e-6 {
         return Ok(Some(format!(
-            "a time step of {dt_s} s is below 1 µs, far finer than any model's reference step"
+            "a time step of {dt} s is below 1 µs, far finer than any model's reference step"
         )));
     }
     Ok(None)
+}
+
+/// `x` as Rust prints it, or in scientific notation where that would be very long.
+fn readable(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 /// The fixed step and output interval of a reference run.
