@@ -31,6 +31,7 @@
     <parent link="ground"/>
     <child link="carriage"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.06" upper="0.06" effort="1000" velocity="1"/>
+    <!-- wide enough for every benchmark trial: the force-length passive ramp reaches +66.6 mm -->
+    <limit lower="-0.1" upper="0.1" effort="1000" velocity="1"/>
   </joint>
 </robot>

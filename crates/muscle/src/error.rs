@@ -91,7 +91,10 @@ pub enum ParamError {
         expected: &'static str,
     },
     /// A number outside its allowed range (including NaN and infinities).
-    #[error("{file}: {table} `{field}` = {value} is outside {expected}")]
+    #[error(
+        "{file}: {table} `{field}` = {} is outside {expected}",
+        readable_number(*.value)
+    )]
     OutOfRange {
         /// The file.
         file: PathBuf,
@@ -277,4 +280,14 @@ pub enum RegistryError {
         /// Why not.
         reason: &'static str,
     },
+}
+
+/// `x` as Rust prints it, or in scientific notation where that would run to tens of digits
+/// (below 1e-9 or from 1e15 on): `0.00005`, `1e300`.
+pub fn readable_number(x: f64) -> String {
+    if x != 0.0 && !(1e-9..1e15).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }

@@ -8,7 +8,7 @@
 //! [`MuscleModel::initialize`], every later step [`MuscleModel::step`].
 
 use crate::curves::LinearCurve;
-use crate::error::{ModelError, TrajectoryError};
+use crate::error::{ModelError, TrajectoryError, readable_number};
 use crate::model::{Control, MuscleInput, MuscleModel};
 
 /// Whether a prescribed control history is an activation or an excitation.
@@ -171,7 +171,7 @@ pub const MANY_RUN_STEPS: f64 = 1e8;
 /// ```
 pub fn check_run_length(dt_s: f64, span_s: f64, what: &str) -> Result<Option<String>, String> {
     let steps = span_s / dt_s;
-    let (dt, span) = (readable(dt_s), readable(span_s));
+    let (dt, span) = (readable_number(dt_s), readable_number(span_s));
     if steps.is_nan() || steps < 1.0 - 1e-9 {
         return Err(format!(
             "a time step of {dt} s is longer than {what} ({span} s): no step would be taken"
@@ -194,15 +194,6 @@ pub fn check_run_length(dt_s: f64, span_s: f64, what: &str) -> Result<Option<Str
         )));
     }
     Ok(None)
-}
-
-/// `x` as Rust prints it, or in scientific notation where that would be very long.
-fn readable(x: f64) -> String {
-    if x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
 }
 
 /// The fixed step and output interval of a reference run.

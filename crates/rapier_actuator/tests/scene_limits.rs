@@ -5,7 +5,7 @@
 use muscle::{ModelOptions, Registry};
 use rapier_actuator::{Scene, SceneError, SceneFile};
 
-/// The MAT_156 benchmark rig scene (its slide joint's URDF limits are ±0.06 m).
+/// The MAT_156 benchmark rig scene (its slide joint's URDF limits are ±0.1 m).
 const SCENE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml"
@@ -20,18 +20,18 @@ fn edited(from: &str, to: &str) -> Result<SceneFile, SceneError> {
 
 #[test]
 fn a_driver_beyond_the_joint_limits_is_refused() {
-    let file = edited("to = 0.009\n", "to = 0.07\n").expect("a valid file");
+    let file = edited("to = 0.009\n", "to = 0.12\n").expect("a valid file");
     let Err(error) = Scene::build(file, &ModelOptions::default()) else {
-        panic!("a 70 mm drive of a ±60 mm slide was built");
+        panic!("a 120 mm drive of a ±100 mm slide was built");
     };
     let message = error.to_string();
     assert!(message.contains("driver of joint `slide`"), "{message}");
     assert!(
-        message.contains("[0, 0.07], beyond the joint's URDF limits [-0.06, 0.06]"),
+        message.contains("[0, 0.12], beyond the joint's URDF limits [-0.1, 0.1]"),
         "{message}"
     );
     // The committed 9 mm drive is inside them.
-    let file = edited("to = 0.009\n", "to = 0.06\n").expect("a valid file");
+    let file = edited("to = 0.009\n", "to = 0.1\n").expect("a valid file");
     Scene::build(file, &ModelOptions::default()).expect("at the limit");
 }
 
