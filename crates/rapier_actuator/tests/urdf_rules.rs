@@ -201,14 +201,14 @@ fn origins_axes_limits_and_shapes_must_be_meaningful() {
             r#"<axis xyz="1 NaN 0">"#,
         ),
         (
-            r#"lower="-0.06" upper="0.06""#,
-            r#"lower="0.06" upper="-0.06""#,
-            r#"joint `slide`: <limit lower="0.06" upper="-0.06">: limits must be finite with lower <= upper"#,
+            r#"lower="-0.1" upper="0.1""#,
+            r#"lower="0.1" upper="-0.1""#,
+            r#"joint `slide`: <limit lower="0.1" upper="-0.1">: limits must be finite with lower <= upper"#,
         ),
         (
-            r#"lower="-0.06" upper="0.06""#,
-            r#"lower="-inf" upper="0.06""#,
-            r#"<limit lower="-inf" upper="0.06">"#,
+            r#"lower="-0.1" upper="0.1""#,
+            r#"lower="-inf" upper="0.1""#,
+            r#"<limit lower="-inf" upper="0.1">"#,
         ),
         (
             r#"effort="1000""#,
