@@ -3,6 +3,10 @@
 //!
 //! Results do not depend on the thread count: each trial is independent and deterministic, and
 //! results are stored by trial index, not in completion order.
+//!
+//! A trial that fails does not stop the others: its experiment is not evaluated (its section of
+//! the report and of `summary.json` lists the failed trials), the other experiments are, and
+//! [`RunSummary::failed`] names every failed trial.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -45,6 +49,32 @@ pub struct RunSummary {
     pub files: Vec<PathBuf>,
     /// Comparisons skipped, with reasons.
     pub skipped: Vec<String>,
+    /// The trials that failed, in plan order (experiment, model, trial).
+    pub failed: Vec<FailedTrial>,
+}
+
+/// A trial that failed: which, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FailedTrial {
+    /// The experiment's key (`force_length`, ...).
+    pub experiment: &'static str,
+    /// The model.
+    pub model: ModelId,
+    /// The trial's id.
+    pub trial: String,
+    /// The error, with its causes, on one line.
+    pub message: String,
+}
+
+impl FailedTrial {
+    /// `<experiment> <model> <trial>: <error>`, as stderr, the report and `run_info.json` list
+    /// it.
+    pub fn line(&self) -> String {
+        format!(
+            "{} {} {}: {}",
+            self.experiment, self.model, self.trial, self.message
+        )
+    }
 }
 
 /// Runs `experiments` for every model of `options`; `progress(done, total)` is called after
@@ -64,29 +94,18 @@ pub fn run_benchmark_observed(
     progress: &(dyn Fn(usize, usize) + Sync),
     observer: Option<&ObserverFactory>,
 ) -> Result<RunSummary, BenchmarkError> {
-    let profiles: Vec<ModelProfile> = options
-        .models
-        .iter()
-        .map(|m| ModelProfile::load(*m, &options.paths.models_dir))
-        .collect::<Result<_, _>>()?;
-    // Every trial of every experiment and model, flattened: (experiment, model, spec).
-    let mut plan: Vec<(usize, usize, TrialSpec)> = Vec::new();
-    for (e, experiment) in experiments.iter().enumerate() {
-        for (m, profile) in profiles.iter().enumerate() {
-            for spec in experiment.trials(profile, options.scope) {
-                plan.push((e, m, spec));
-            }
-        }
-    }
+    let profiles = load_profiles(options)?;
+    let plan = plan(experiments, &profiles, options.scope);
     let keys: Vec<&str> = experiments.iter().map(|e| e.key()).collect();
-    let records = run_in_parallel(&plan, &keys, options, progress, observer)?;
+    let outcomes = run_in_parallel(&plan, &keys, options, progress, observer)?;
     let trials = plan.len();
 
     let mut files = Vec::new();
     let mut skipped = Vec::new();
+    let mut failed = Vec::new();
     let mut summary = serde_json::Map::new();
     let mut report = report_header(options);
-    let mut records = records.into_iter();
+    let mut outcomes = outcomes.into_iter();
     let mut plan = plan.into_iter().peekable();
     for (e, experiment) in experiments.iter().enumerate() {
         let mut runs: Vec<ModelRuns> = profiles
@@ -96,10 +115,18 @@ pub fn run_benchmark_observed(
                 trials: Vec::new(),
             })
             .collect();
+        let mut experiment_failed = Vec::new();
         while plan.peek().is_some_and(|(pe, _, _)| *pe == e) {
             let (_, m, spec) = plan.next().expect("peeked");
-            let record = records.next().expect("one record per planned trial");
-            runs[m].trials.push(TrialResult { spec, record });
+            match outcomes.next().expect("one outcome per planned trial") {
+                Ok(record) => runs[m].trials.push(TrialResult { spec, record }),
+                Err(error) => experiment_failed.push(FailedTrial {
+                    experiment: experiment.key(),
+                    model: spec.model(),
+                    trial: spec.id,
+                    message: muscle::params::error_chain_line(&error),
+                }),
+            }
         }
         for run in &runs {
             for trial in &run.trials {
@@ -111,6 +138,17 @@ pub fn run_benchmark_observed(
                 write_file(&file, &trial.record.to_csv())?;
                 files.push(file);
             }
+        }
+        if !experiment_failed.is_empty() {
+            summary.insert(
+                experiment.key().to_string(),
+                serde_json::json!({
+                    "failed_trials": experiment_failed.iter().map(FailedTrial::line).collect::<Vec<_>>()
+                }),
+            );
+            report.push_str(&failed_section(experiment.key(), &experiment_failed, &runs));
+            failed.extend(experiment_failed);
+            continue;
         }
         let context = EvaluationContext {
             data: &options.data,
@@ -150,7 +188,58 @@ pub fn run_benchmark_observed(
         trials,
         files,
         skipped,
+        failed,
     })
+}
+
+/// The report's section of an experiment some of whose trials failed: not evaluated, and why.
+fn failed_section(key: &str, failed: &[FailedTrial], runs: &[ModelRuns]) -> String {
+    let finished: usize = runs.iter().map(|r| r.trials.len()).sum();
+    let mut text = format!(
+        "## {key}: not evaluated\n\n{} of {} trials failed, so none of this experiment's \
+         analyses ran (the {finished} finished trials' CSVs are written):\n\n",
+        failed.len(),
+        failed.len() + finished
+    );
+    for f in failed {
+        text.push_str(&format!("- {}\n", f.line()));
+    }
+    text.push('\n');
+    text
+}
+
+/// How many trials [`run_benchmark`] would run for `experiments` and `options` (to size a
+/// thread pool or a progress bar before the run).
+pub fn trial_count(
+    experiments: &[&dyn Experiment],
+    options: &RunOptions,
+) -> Result<usize, BenchmarkError> {
+    Ok(plan(experiments, &load_profiles(options)?, options.scope).len())
+}
+
+fn load_profiles(options: &RunOptions) -> Result<Vec<ModelProfile>, BenchmarkError> {
+    options
+        .models
+        .iter()
+        .map(|m| ModelProfile::load(*m, &options.paths.models_dir))
+        .collect()
+}
+
+/// Every trial of every experiment and model, flattened: (experiment, model, spec).
+fn plan(
+    experiments: &[&dyn Experiment],
+    profiles: &[ModelProfile],
+    scope: Scope,
+) -> Vec<(usize, usize, TrialSpec)> {
+    let mut plan = Vec::new();
+    for (e, experiment) in experiments.iter().enumerate() {
+        for (m, profile) in profiles.iter().enumerate() {
+            for spec in experiment.trials(profile, scope) {
+                plan.push((e, m, spec));
+            }
+        }
+    }
+    plan
 }
 
 fn report_header(options: &RunOptions) -> String {
@@ -198,15 +287,15 @@ fn run_in_parallel(
     options: &RunOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
     observer: Option<&ObserverFactory>,
-) -> Result<Vec<TrialRecord>, BenchmarkError> {
+) -> Result<Vec<Result<TrialRecord, BenchmarkError>>, BenchmarkError> {
     let total = plan.len();
     let done = AtomicUsize::new(0);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.threads.max(1))
         .build()
         .map_err(|source| BenchmarkError::Threads { source })?;
-    // In plan order; the first failure stops the others from starting.
-    pool.install(|| {
+    // In plan order; a failed trial does not stop the others.
+    Ok(pool.install(|| {
         plan.par_iter()
             .map(|(experiment, _, spec)| {
                 let result = run_trial_observed(spec, &options.paths, |scene| {
@@ -218,7 +307,7 @@ fn run_in_parallel(
                 result
             })
             .collect()
-    })
+    }))
 }
 
 /// Writes `text` to `file`, creating its directory.

@@ -182,6 +182,13 @@ struct RawScene {
     fall: Option<FallSpec>,
 }
 
+/// The largest joint damping a scene accepts, N·m·s/rad: a thousand times the committed
+/// scenes' 0.1 and far beyond any joint's; more would freeze the body.
+const MAX_JOINT_DAMPING_N_M_S_PER_RAD: f64 = 1e3;
+
+/// The largest Coulomb friction coefficient a scene accepts: real contacts have 0.1–1.5.
+const MAX_FRICTION: f64 = 10.0;
+
 impl HumanSceneFile {
     /// Reads and validates the scene file at `path` (the files it names are read when the
     /// scene is built).
@@ -210,7 +217,13 @@ impl HumanSceneFile {
             if ok && value.is_finite() {
                 Ok(())
             } else {
-                Err(field(name, format!("{value} is outside {expected}")))
+                Err(field(
+                    name,
+                    format!(
+                        "{} is outside {expected}",
+                        muscle::error::readable_number(value)
+                    ),
+                ))
             }
         };
         check(
@@ -243,14 +256,14 @@ impl HumanSceneFile {
         check(
             "joint_damping_n_m_s_per_rad",
             raw.joint_damping_n_m_s_per_rad,
-            raw.joint_damping_n_m_s_per_rad >= 0.0,
-            "[0, inf)",
+            (0.0..=MAX_JOINT_DAMPING_N_M_S_PER_RAD).contains(&raw.joint_damping_n_m_s_per_rad),
+            "[0, 1e3]",
         )?;
         check(
             "ground_friction",
             raw.ground_friction,
-            raw.ground_friction >= 0.0,
-            "[0, inf)",
+            (0.0..=MAX_FRICTION).contains(&raw.ground_friction),
+            "[0, 10]",
         )?;
         for (joint, angle) in &raw.posture {
             let finite = match angle {
@@ -275,14 +288,14 @@ impl HumanSceneFile {
                 check(
                     "sled.pulse_duration_s",
                     sled.pulse_duration_s,
-                    sled.pulse_duration_s > 0.0,
-                    "(0, inf)",
+                    sled.pulse_duration_s > 0.0 && sled.pulse_duration_s <= 10.0,
+                    "(0, 10]",
                 )?;
                 check(
                     "sled.onset_s",
                     sled.onset_s,
-                    sled.onset_s >= 0.0,
-                    "[0, inf)",
+                    sled.onset_s >= 0.0 && sled.onset_s <= 60.0,
+                    "[0, 60]",
                 )?;
                 check(
                     "sled.pelvis_height_m",
@@ -299,8 +312,8 @@ impl HumanSceneFile {
                 check(
                     "sled.seat_friction",
                     sled.seat_friction,
-                    sled.seat_friction >= 0.0,
-                    "[0, inf)",
+                    (0.0..=MAX_FRICTION).contains(&sled.seat_friction),
+                    "[0, 10]",
                 )?;
                 check(
                     "sled.seat_back_angle_rad",
@@ -312,22 +325,34 @@ impl HumanSceneFile {
                 check(
                     "sled.belts.stiffness_n_per_m",
                     b.stiffness_n_per_m,
-                    b.stiffness_n_per_m > 0.0,
-                    "(0, inf)",
+                    b.stiffness_n_per_m > 0.0 && b.stiffness_n_per_m <= 1e7,
+                    "(0, 1e7]",
                 )?;
                 check(
                     "sled.belts.damping_n_s_per_m",
                     b.damping_n_s_per_m,
-                    b.damping_n_s_per_m >= 0.0,
-                    "[0, inf)",
+                    (0.0..=1e5).contains(&b.damping_n_s_per_m),
+                    "[0, 1e5]",
                 )?;
                 check(
                     "sled.belts.pretension_n",
                     b.pretension_n,
-                    b.pretension_n >= 0.0,
-                    "[0, inf)",
+                    (0.0..=1e4).contains(&b.pretension_n),
+                    "[0, 1e4]",
                 )?;
                 for (i, band) in b.band.iter().enumerate() {
+                    if band.name.trim().is_empty() {
+                        return Err(field(
+                            &format!("sled.belts.band[{i}].name"),
+                            "is empty; a band needs a name (its tension is reported by it)".into(),
+                        ));
+                    }
+                    if let Some(first) = b.band[..i].iter().position(|o| o.name == band.name) {
+                        return Err(field(
+                            &format!("sled.belts.band[{i}].name"),
+                            format!("`{}` is also the name of band[{first}]", band.name),
+                        ));
+                    }
                     if band.path.len() < 2 {
                         return Err(field(
                             &format!("sled.belts.band[{i}].path"),
@@ -335,10 +360,13 @@ impl HumanSceneFile {
                         ));
                     }
                     for (k, p) in band.path.iter().enumerate() {
-                        if !p.point_m.iter().all(|v| v.is_finite()) {
+                        if !p.point_m.iter().all(|v| v.is_finite() && v.abs() <= 10.0) {
                             return Err(field(
                                 &format!("sled.belts.band[{i}].path[{k}].point_m"),
-                                "coordinates must be finite".into(),
+                                format!(
+                                    "{:?}: coordinates must be finite and within [-10, 10] m",
+                                    p.point_m
+                                ),
                             ));
                         }
                     }

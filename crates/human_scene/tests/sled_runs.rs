@@ -153,6 +153,40 @@ fn scene_files_read_and_bad_fields_are_named() {
             .contains("bad.toml: sled.peak_acceleration_g: -2.5 is outside [0, 100]"),
         "{e}"
     );
+    // Magnitudes no sled or body has.
+    for (from, to, message) in [
+        (
+            "ground_friction = 0.6",
+            "ground_friction = 1e45",
+            "bad.toml: ground_friction: 1e45 is outside [0, 10]",
+        ),
+        (
+            "damping_n_s_per_m = 500.0",
+            "damping_n_s_per_m = 1e300",
+            "bad.toml: sled.belts.damping_n_s_per_m: 1e300 is outside [0, 1e5]",
+        ),
+        (
+            "name = \"lap\"",
+            "name = \"\"",
+            "bad.toml: sled.belts.band[0].name: is empty",
+        ),
+        (
+            "name = \"lap\"",
+            "name = \"shoulder\"",
+            "bad.toml: sled.belts.band[1].name: `shoulder` is also the name of band[0]",
+        ),
+        (
+            "{ link = \"pelvis\", point_m = [0.03, -0.05, -0.12] }",
+            "{ link = \"pelvis\", point_m = [0.03, -0.05, -1e30] }",
+            "bad.toml: sled.belts.band[0].path[1].point_m: [0.03, -0.05, -1e30]: coordinates \
+             must be finite and within [-10, 10] m",
+        ),
+    ] {
+        assert_eq!(text.matches(from).count(), 1, "{from}");
+        let e =
+            HumanSceneFile::parse(&text.replace(from, to), PathBuf::from("bad.toml")).unwrap_err();
+        assert!(e.to_string().contains(message), "{e}");
+    }
     let bad = text.replace("time_step_s = 0.0002", "time_step = 0.0002");
     let e = HumanSceneFile::parse(&bad, PathBuf::from("bad.toml")).unwrap_err();
     assert!(e.to_string().contains("time_step"), "{e}");

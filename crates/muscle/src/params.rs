@@ -514,6 +514,26 @@ pub fn one_line(message: &str) -> String {
         .join(" ")
 }
 
+/// `error` followed by each of its sources whose text the line does not hold yet, joined by
+/// `: `, on one line: how the command line and the batch reports print an error.
+pub fn error_chain_line(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut line = one_line(&error.to_string());
+    let mut source = error.source();
+    while let Some(cause) = source {
+        let full = cause.to_string();
+        let text = one_line(&full);
+        // A cause that quotes the file above its message (a TOML error) is already told when
+        // its last line is.
+        let last = full.lines().map(str::trim).rfind(|l| !l.is_empty());
+        if !line.contains(&text) && !last.is_some_and(|last| line.contains(last)) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+        source = cause.source();
+    }
+    line
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,7 +23,8 @@ pub const HUMAN_SCENES: [&str; 4] = ["sled_2g5", "sled_5g", "fall_sideways", "fa
 pub struct HumanOptions {
     /// Output directory.
     pub out: PathBuf,
-    /// The scenes (names in `scenes/human/`).
+    /// The scenes: names of [`HUMAN_SCENES`] or paths of scene files of the same form
+    /// (ending in `.toml`); their file names (without `.toml`) must differ.
     pub scenes: Vec<String>,
     /// The models.
     pub models: Vec<ModelId>,
@@ -67,8 +68,24 @@ pub enum HumanError {
     #[error(transparent)]
     Place(#[from] OutputError),
     /// An unknown scene name.
-    #[error("unknown human scene `{0}` (known: sled_2g5, sled_5g, fall_sideways, fall_backward)")]
+    #[error(
+        "unknown human scene `{0}` (known: sled_2g5, sled_5g, fall_sideways, fall_backward, or \
+         the path of a scene file ending in .toml)"
+    )]
     UnknownScene(String),
+    /// Two scenes of one batch whose outputs would share a name.
+    #[error(
+        "two scenes are called `{name}` ({first} and {second}): their outputs would overwrite \
+         each other; rename one file"
+    )]
+    SameSceneName {
+        /// The file name without `.toml`.
+        name: String,
+        /// The first file.
+        first: PathBuf,
+        /// The second file.
+        second: PathBuf,
+    },
 }
 
 /// A run that failed: which, and why.
@@ -125,15 +142,13 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             ));
         }
     }
+    let scene_files = scene_files(&options.scenes, &root)?;
     let mut plan = Vec::new();
-    for scene in &options.scenes {
-        if !HUMAN_SCENES.contains(&scene.as_str()) {
-            return Err(HumanError::UnknownScene(scene.clone()));
-        }
+    for scene in &scene_files {
         for &model in &options.models {
             for &control in &options.controls {
                 plan.push(PlannedRun {
-                    scene: root.join("scenes/human").join(format!("{scene}.toml")),
+                    scene: scene.clone(),
                     spec: RunSpec {
                         model,
                         control,
@@ -143,13 +158,14 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             }
         }
     }
-    let output = OutputDir::prepare(&options.out, "human", &[root.join("scenes/human")])?;
+    let mut inputs = vec![root.join("scenes/human")];
+    inputs.extend(scene_files.iter().cloned());
+    let output = OutputDir::prepare(&options.out, "human", &inputs)?;
     let out = output.staging();
-    let threads = if options.threads == 0 {
-        std::thread::available_parallelism().map_or(1, usize::from)
-    } else {
-        options.threads
-    };
+    let (threads, warning) = crate::options::worker_threads(options.threads, plan.len(), "runs");
+    if let Some(warning) = warning {
+        eprintln!("warning: {warning}");
+    }
     let bar = options.progress_bar.then(|| {
         let bar = indicatif::ProgressBar::new(plan.len() as u64);
         bar.set_style(
@@ -221,6 +237,31 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
         files,
         wall_time_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// The scene files of `scenes` (names of [`HUMAN_SCENES`] or paths ending in `.toml`), each
+/// parsed, so that a file that is not a scene stops the batch before any run starts.
+fn scene_files(scenes: &[String], root: &Path) -> Result<Vec<PathBuf>, HumanError> {
+    let mut files: Vec<PathBuf> = Vec::new();
+    for scene in scenes {
+        let file = if HUMAN_SCENES.contains(&scene.as_str()) {
+            root.join("scenes/human").join(format!("{scene}.toml"))
+        } else if scene.ends_with(".toml") {
+            PathBuf::from(scene)
+        } else {
+            return Err(HumanError::UnknownScene(scene.clone()));
+        };
+        let name = human_scene::HumanSceneFile::load(&file)?.name();
+        if let Some(first) = files.iter().find(|f| f.file_stem() == file.file_stem()) {
+            return Err(HumanError::SameSceneName {
+                name,
+                first: first.clone(),
+                second: file,
+            });
+        }
+        files.push(file);
+    }
+    Ok(files)
 }
 
 #[cfg(feature = "rerun")]
@@ -447,6 +488,14 @@ fn control_color(control: ControlMode) -> Color {
     }
 }
 
+/// Whether `scene`'s runs in `results` are sled runs (by their metrics, not their name, so that
+/// a scene file of the user's own is reported as what it is).
+fn is_sled(results: &[RunResult], scene: &str) -> bool {
+    results
+        .iter()
+        .any(|r| r.scene == scene && matches!(r.metrics, Metrics::Sled(_)))
+}
+
 /// The scenes and the models of `results`, each once, in the order they first appear.
 fn scenes_and_models(results: &[RunResult]) -> (Vec<&str>, Vec<ModelId>) {
     let mut scenes: Vec<&str> = Vec::new();
@@ -467,7 +516,7 @@ fn scenes_and_models(results: &[RunResult]) -> (Vec<&str>, Vec<ModelId>) {
 fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
     let mut figures = Vec::new();
     let (scenes, models) = scenes_and_models(results);
-    for scene in scenes.iter().filter(|s| s.starts_with("sled")) {
+    for scene in scenes.iter().filter(|s| is_sled(results, s)) {
         let panels = models
             .iter()
             .map(|&model| {
@@ -506,7 +555,7 @@ fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
             ),
         ));
     }
-    let falls: Vec<&&str> = scenes.iter().filter(|s| s.starts_with("fall")).collect();
+    let falls: Vec<&&str> = scenes.iter().filter(|s| !is_sled(results, s)).collect();
     if !falls.is_empty() {
         let mut panels = Vec::new();
         for scene in falls {
@@ -746,7 +795,7 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
     let (scenes, models) = scenes_and_models(results);
     for scene in &scenes {
         let _ = writeln!(md, "## {scene}\n");
-        let sled = scene.starts_with("sled");
+        let sled = is_sled(results, scene);
         if sled {
             let _ = writeln!(md, "![head excursion]({scene}_head_excursion.png)\n");
             let _ = writeln!(
@@ -828,7 +877,7 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
             );
         }
     }
-    if scenes.iter().any(|s| s.starts_with("sled")) {
+    if scenes.iter().any(|s| is_sled(results, s)) {
         let _ = writeln!(md, "## Volunteer findings (human_body README §8)\n");
         for &model in &models {
             let findings = sled_findings(results, model);

@@ -44,7 +44,8 @@ enum Command {
             default_value = "off,relaxed,braced,reflex"
         )]
         controls: Vec<String>,
-        /// The scenes of scenes/human/, comma separated.
+        /// The scenes, comma separated: names of scenes/human/, or paths of scene files of
+        /// the same form (ending in .toml).
         #[arg(
             long,
             value_delimiter = ',',
@@ -72,9 +73,9 @@ enum Command {
         /// Also write one Rerun recording per run into OUT/recordings/<scene>/.
         #[arg(long)]
         record: bool,
-        /// Worker threads [default: one per core].
-        #[arg(long, default_value_t = 0)]
-        threads: usize,
+        /// Worker threads [default: one per core, at most one per run].
+        #[arg(long, value_parser = musclebench::options::count_within(1, MAX_THREADS))]
+        threads: Option<usize>,
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
@@ -102,9 +103,9 @@ enum Command {
         /// Also write one Rerun recording per trial into OUT/recordings/.
         #[arg(long)]
         record: bool,
-        /// Worker threads [default: one per core].
-        #[arg(long, default_value_t = 0)]
-        threads: usize,
+        /// Worker threads [default: one per core, at most one per trial].
+        #[arg(long, value_parser = musclebench::options::count_within(1, MAX_THREADS))]
+        threads: Option<usize>,
         /// Run the reduced trial set of the test suite instead of every trial.
         #[arg(long)]
         smoke: bool,
@@ -260,30 +261,48 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(code) => code,
         Err(error) => {
-            eprintln!("error: {}", error_line(error.as_ref()));
+            eprintln!(
+                "error: {}",
+                muscle::params::error_chain_line(error.as_ref())
+            );
             ExitCode::FAILURE
         }
     }
 }
 
-/// `error` followed by each of its sources whose text the line does not hold yet, joined by
-/// `: `, on one line (parser errors quote the file over several lines).
-fn error_line(error: &(dyn std::error::Error + 'static)) -> String {
-    let mut line = muscle::params::one_line(&error.to_string());
-    let mut source = error.source();
-    while let Some(cause) = source {
-        let full = cause.to_string();
-        let text = muscle::params::one_line(&full);
-        // A cause that quotes the file above its message (a TOML error) is already told when
-        // its last line is.
-        let last = full.lines().map(str::trim).rfind(|l| !l.is_empty());
-        if !line.contains(&text) && !last.is_some_and(|last| line.contains(last)) {
-            line.push_str(": ");
-            line.push_str(&text);
-        }
-        source = cause.source();
+/// The most worker threads `--threads` accepts.
+const MAX_THREADS: usize = 1024;
+
+/// Lists `failed` (of `total` `jobs`) on stderr: `SUCCESS` when there are none, else
+/// [`SOME_FAILED`].
+fn exit_for_failures(failed: &[String], total: usize, jobs: &str) -> ExitCode {
+    if failed.is_empty() {
+        return ExitCode::SUCCESS;
     }
-    line
+    for line in failed {
+        eprintln!("failed: {line}");
+    }
+    eprintln!("{} of {total} {jobs} failed", failed.len());
+    ExitCode::from(SOME_FAILED)
+}
+
+/// `<out>/summary.json, report.md, run_info.json and N other files` for the files a command
+/// wrote into `out`.
+fn written(out: &std::path::Path, files: &[std::path::PathBuf]) -> String {
+    const NAMED: [&str; 3] = ["summary.json", "report.md", "run_info.json"];
+    // The folder as the output code spells it: that of run_info.json, the last file.
+    let folder = files.last().and_then(|f| f.parent());
+    let named = files
+        .iter()
+        .filter(|f| {
+            f.parent() == folder && f.file_name().is_some_and(|n| NAMED.iter().any(|m| n == *m))
+        })
+        .count();
+    format!(
+        "{}/summary.json, report.md, run_info.json and {} other files",
+        out.display(),
+        files.len() - named
+    )
 }
 
 /// Runs the command: `SUCCESS`, or [`SOME_FAILED`] where some of its runs failed.
@@ -321,7 +340,7 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 models,
                 controls: modes,
                 settings,
-                threads,
+                threads: threads.unwrap_or(0),
                 progress_bar: !quiet,
                 record,
             })?;
@@ -331,27 +350,15 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     eprintln!("{}", musclebench::validity::warning_line(&run, muscle, v));
                 }
             }
-            for f in &report.failed {
-                eprintln!("run failed: {}", f.line());
-            }
+            let failed: Vec<String> = report.failed.iter().map(|f| f.line()).collect();
+            let total = report.results.len() + report.failed.len();
             println!(
-                "{} runs ({} failed) in {:.1} s; wrote {}/summary.json, report.md, run_info.json and {} other files",
-                report.results.len() + report.failed.len(),
-                report.failed.len(),
+                "{total} runs ({} failed) in {:.1} s; wrote {}",
+                failed.len(),
                 report.wall_time_s,
-                out.display(),
-                report.files.len().saturating_sub(3)
+                written(&out, &report.files)
             );
-            if report.failed.is_empty() {
-                Ok(ExitCode::SUCCESS)
-            } else {
-                eprintln!(
-                    "{} of {} runs failed",
-                    report.failed.len(),
-                    report.results.len() + report.failed.len()
-                );
-                Ok(ExitCode::from(SOME_FAILED))
-            }
+            Ok(exit_for_failures(&failed, total, "runs"))
         }
         Command::Run {
             experiment,
@@ -370,7 +377,7 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 models,
                 data,
                 record,
-                threads,
+                threads: threads.unwrap_or(0),
                 smoke,
                 coherence_threshold,
                 progress_bar: !quiet,
@@ -383,14 +390,15 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     "experimental data not found: {why}; the simulations and model-only metrics ran, the comparisons were skipped"
                 ),
             }
+            let failed: Vec<String> = report.summary.failed.iter().map(|f| f.line()).collect();
             println!(
-                "{} trials in {:.1} s; wrote {}/summary.json, report.md, run_info.json and {} other files",
+                "{} trials ({} failed) in {:.1} s; wrote {}",
                 report.summary.trials,
+                failed.len(),
                 report.wall_time_s,
-                out.display(),
-                report.summary.files.len().saturating_sub(3)
+                written(&out, &report.summary.files)
             );
-            Ok(ExitCode::SUCCESS)
+            Ok(exit_for_failures(&failed, report.summary.trials, "trials"))
         }
         Command::Simulate {
             model,
@@ -471,13 +479,12 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
             let options = ModelOptions {
                 initialization: initialization(init),
             };
-            // Unusual but legal settings, before the run (errors come from run_scene).
-            if let Ok(scene) = rapier_actuator::SceneFile::load(&file) {
-                for warning in scene.warnings() {
-                    eprintln!("warning: {}: {warning}", file.display());
-                }
+            let scene = rapier_actuator::SceneFile::load(&file)?;
+            // Unusual but legal settings, before the run.
+            for warning in scene.warnings() {
+                eprintln!("warning: {}: {warning}", file.display());
             }
-            let summary = run_scene(&file, &out, &options, record.as_deref(), |_, _| {})?;
+            let summary = run_scene(scene, &out, &options, record.as_deref(), |_, _| {})?;
             for (muscle, v) in &summary.validity {
                 eprintln!(
                     "{}",

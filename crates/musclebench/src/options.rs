@@ -55,6 +55,38 @@ pub fn count_within(min: usize, max: usize) -> impl TypedValueParser<Value = usi
     })
 }
 
+/// The worker threads for `jobs` independent jobs (`runs` or `trials`, as `jobs_name` says)
+/// when `requested` were asked for (0: one per available core), and a one-line warning when
+/// more were asked for than there are jobs (the extra ones would have nothing to do, so they
+/// are not started).
+///
+/// ```
+/// use musclebench::options::worker_threads;
+/// assert_eq!(worker_threads(2, 48, "runs"), (2, None));
+/// let (threads, warning) = worker_threads(8, 3, "trials");
+/// assert_eq!(threads, 3);
+/// assert_eq!(
+///     warning.unwrap(),
+///     "--threads 8 for 3 trials: 5 threads would have nothing to do; using 3"
+/// );
+/// ```
+pub fn worker_threads(requested: usize, jobs: usize, jobs_name: &str) -> (usize, Option<String>) {
+    let jobs = jobs.max(1);
+    if requested == 0 {
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        return (cores.min(jobs), None);
+    }
+    if requested > jobs {
+        let warning = format!(
+            "--threads {requested} for {jobs} {jobs_name}: {} threads would have nothing to do; \
+             using {jobs}",
+            requested - jobs
+        );
+        return (jobs, Some(warning));
+    }
+    (requested, None)
+}
+
 /// `text` as a number, or the message saying it is not one.
 fn number(text: &str) -> Result<f64, String> {
     text.trim()

@@ -11,10 +11,11 @@ use benchmark::experiments::active_lengthening::ActiveLengthening;
 use benchmark::experiments::force_length::ForceLength;
 use benchmark::experiments::force_velocity::ForceVelocity;
 use benchmark::experiments::impedance::Impedance;
-use benchmark::runner::{RunOptions, RunSummary, run_benchmark_observed};
+use benchmark::runner::{RunOptions, RunSummary, run_benchmark_observed, trial_count};
 use benchmark::trial::{ObserverFactory, ProjectPaths, workspace_root};
 use muscle::ModelId;
 
+use crate::options::worker_threads;
 use crate::output::{OutputDir, OutputError};
 
 /// What `musclebench run` was asked to do.
@@ -72,7 +73,9 @@ pub struct RunReport {
 }
 
 /// Runs the benchmark as `options` say; the output folder gets its files all at once when
-/// every trial has succeeded ([`crate::output`]).
+/// every trial has ended ([`crate::output`]); a trial that failed is listed in
+/// [`RunSummary::failed`], the report, `summary.json` and `run_info.json`, and its experiment
+/// is not evaluated.
 pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
     let started = Instant::now();
     let root = workspace_root();
@@ -100,23 +103,27 @@ pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
         inputs.push(dir.clone());
     }
     let output = OutputDir::prepare(&options.out, "run", &inputs)?;
-    let threads = if options.threads == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        options.threads
-    };
-    let run_options = RunOptions {
+    let mut run_options = RunOptions {
         models: options.models.clone(),
         scope: if options.smoke {
             Scope::Smoke
         } else {
             Scope::Full
         },
-        threads,
+        threads: 1,
         out_dir: output.staging().to_path_buf(),
         data: data.clone(),
         paths,
     };
+    let (threads, warning) = worker_threads(
+        options.threads,
+        trial_count(&chosen, &run_options)?,
+        "trials",
+    );
+    if let Some(warning) = warning {
+        eprintln!("warning: {warning}");
+    }
+    run_options.threads = threads;
     let bar = options.progress_bar.then(|| {
         let bar = indicatif::ProgressBar::new(0);
         bar.set_style(
@@ -140,7 +147,13 @@ pub fn run(options: &BenchmarkOptions) -> Result<RunReport, RunError> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    summary.files = output.commit(&[])?;
+    summary.files = output.commit(
+        &summary
+            .failed
+            .iter()
+            .map(benchmark::runner::FailedTrial::line)
+            .collect::<Vec<_>>(),
+    )?;
     Ok(RunReport {
         summary,
         data,

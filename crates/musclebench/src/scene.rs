@@ -74,19 +74,18 @@ struct Table {
     text: String,
 }
 
-/// Runs the scene at `scene_file` and writes its probes into `out_dir` (created if needed),
+/// Runs the scene `file` (read by [`SceneFile::load`]) and writes its probes into `out_dir` (created if needed),
 /// and, with `record`, a Rerun recording of every recorded step into that file; both appear
 /// only when the run succeeded ([`crate::output`]), with `run_info.json` beside `summary.json`.
 /// `progress` is called after every rigid step with (steps done, total steps).
 pub fn run_scene(
-    scene_file: &Path,
+    file: SceneFile,
     out_dir: &Path,
     options: &ModelOptions,
     record: Option<&Path>,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<SceneSummary, SceneRunError> {
-    let file = SceneFile::load(scene_file)?;
-    let inputs = scene_inputs(scene_file, &file);
+    let inputs = scene_inputs(&file);
     let mut scene = Scene::build(file, options)?;
     let output = OutputDir::prepare(out_dir, "scene", &inputs)?;
     let record_file = record
@@ -207,8 +206,8 @@ pub fn run_scene(
 }
 
 /// The files a scene reads: itself, its URDF and its muscles' parameter files.
-fn scene_inputs(scene_file: &Path, file: &SceneFile) -> Vec<PathBuf> {
-    let mut inputs = vec![scene_file.to_path_buf(), file.urdf.clone()];
+fn scene_inputs(file: &SceneFile) -> Vec<PathBuf> {
+    let mut inputs = vec![file.path.clone(), file.urdf.clone()];
     inputs.extend(file.muscles.iter().map(|m| m.parameters.clone()));
     inputs
 }

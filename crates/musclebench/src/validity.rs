@@ -29,8 +29,18 @@ pub fn warning_line(run: &str, muscle: &str, v: &ValidityRecord) -> String {
     format!(
         "warning: {run}: muscle `{muscle}` ran outside its model's range ({}) in {} model \
          steps from t = {} s",
-        v.kind, v.steps_outside, v.first_time_s
+        v.kind,
+        v.steps_outside,
+        microseconds(v.first_time_s)
     )
+}
+
+/// A time in seconds to the microsecond, without trailing zeros (a time summed from model
+/// steps carries rounding noise in its last digits: 0.14329999999999998 prints 0.1433).
+fn microseconds(t_s: f64) -> String {
+    let text = format!("{t_s:.6}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" { "0" } else { text }.to_string()
 }
 
 #[cfg(test)]
@@ -56,5 +66,14 @@ mod tests {
             "warning: arm.toml: muscle `bic` ran outside its model's range (fibre length below \
              the active force-length curve's domain) in 12 model steps from t = 0.25 s"
         );
+    }
+
+    #[test]
+    fn times_print_to_the_microsecond() {
+        assert_eq!(microseconds(0.14329999999999998), "0.1433");
+        assert_eq!(microseconds(0.0), "0");
+        assert_eq!(microseconds(-1e-9), "0");
+        assert_eq!(microseconds(12.0), "12");
+        assert_eq!(microseconds(1.2345675e-3), "0.001235");
     }
 }

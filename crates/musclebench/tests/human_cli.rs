@@ -2,7 +2,7 @@
 //! issue's keys, report.md, the plots and the CSVs; bad arguments are errors.
 
 mod support;
-use support::musclebench;
+use support::{musclebench, musclebench_status};
 
 #[test]
 fn one_sled_and_one_fall_write_summary_report_plots_and_csvs() {
@@ -181,4 +181,114 @@ fn options_outside_their_meaning_are_refused_before_any_work() {
         assert!(!ok, "{args:?} accepted");
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
     }
+}
+
+/// A scene file of the user's own, `name.toml` in `dir`: the committed `base` scene with its
+/// body files taken from `scenes/human/`, its models from `models` and `duration_s` of 20 ms.
+fn own_scene(dir: &std::path::Path, name: &str, base: &str, models: &std::path::Path) -> String {
+    let human = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/human");
+    let text = std::fs::read_to_string(human.join(format!("{base}.toml"))).unwrap();
+    let mut edited = String::new();
+    for line in text.lines() {
+        let line = match line.split_once(" = ") {
+            Some(("body" | "joints" | "muscles", file)) => format!(
+                "{} = {:?}",
+                line.split_once(" = ").unwrap().0,
+                human.join(file.trim_matches('"')).display().to_string()
+            ),
+            Some(("models", _)) => format!("models = {:?}", models.display().to_string()),
+            Some(("duration_s", _)) => "duration_s = 0.02".to_string(),
+            _ => line.to_string(),
+        };
+        edited.push_str(&line);
+        edited.push('\n');
+    }
+    let file = dir.join(format!("{name}.toml"));
+    std::fs::write(&file, edited).unwrap();
+    file.display().to_string()
+}
+
+/// A batch in which one run fails (its scene names a models folder that does not exist)
+/// still runs the others and writes every output, lists the failed run on stderr, in the
+/// report, in summary.json and in run_info.json, and exits with status 3.
+#[test]
+fn a_failed_run_is_listed_and_the_exit_status_is_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let committed_models =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/human");
+    let good = own_scene(dir.path(), "short_sled", "sled_2g5", &committed_models);
+    let bad = own_scene(
+        dir.path(),
+        "no_models",
+        "fall_sideways",
+        &dir.path().join("missing"),
+    );
+    let out = dir.path().join("out");
+    let scenes = format!("{good},{bad}");
+    let (code, stdout, stderr) = musclebench_status(&[
+        "human",
+        "--out",
+        out.to_str().unwrap(),
+        "--scenes",
+        &scenes,
+        "--models",
+        "mat156",
+        "--controls",
+        "off",
+        "--quiet",
+    ]);
+    assert_eq!(code, Some(3), "stdout: {stdout}\nstderr: {stderr}");
+    assert!(stdout.contains("2 runs (1 failed)"), "{stdout}");
+    assert!(
+        stderr.contains("failed: no_models mat156 off: ") && stderr.contains("missing"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("1 of 2 runs failed"), "{stderr}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("no_models"), "{report}");
+    assert!(report.contains("## short_sled"), "{report}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        summary["human"]["short_sled"]["mat156"]["off"]["head_excursion_m"].is_number(),
+        "{summary}"
+    );
+    assert!(
+        summary.to_string().contains("no_models"),
+        "summary.json does not list the failed run: {summary}"
+    );
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run_info.json")).unwrap()).unwrap();
+    assert_eq!(info["failed"].as_array().unwrap().len(), 1, "{info}");
+    assert!(out.join("human/short_sled/mat156_off.csv").is_file());
+}
+
+/// Two scenes whose outputs would share a name, and a file that is not a scene, stop the batch
+/// before any run, naming the files.
+#[test]
+fn scene_files_are_checked_before_any_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/human");
+    let own = own_scene(dir.path(), "sled_2g5", "sled_2g5", &models);
+    let out = dir.path().join("out");
+    let scenes = format!("sled_2g5,{own}");
+    let (code, _, stderr) =
+        musclebench_status(&["human", "--out", out.to_str().unwrap(), "--scenes", &scenes]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("two scenes are called `sled_2g5`") && stderr.contains(&own),
+        "{stderr}"
+    );
+    let not_a_scene = dir.path().join("notes.toml");
+    std::fs::write(&not_a_scene, "title = 3\n").unwrap();
+    let (code, _, stderr) = musclebench_status(&[
+        "human",
+        "--out",
+        out.to_str().unwrap(),
+        "--scenes",
+        not_a_scene.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains(not_a_scene.to_str().unwrap()), "{stderr}");
+    assert!(!out.exists(), "nothing is written");
 }

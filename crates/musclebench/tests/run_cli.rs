@@ -1,5 +1,6 @@
-//! `musclebench run` end to end on the smoke trial set: the files it writes, results that do
-//! not depend on the thread count, a run without the data directory, and its errors.
+//! `musclebench run` end to end on the smoke trial set: the files it writes, a run without the
+//! data directory, and its errors (that the results do not depend on the thread count is
+//! `determinism.rs`'s).
 
 use std::path::Path;
 
@@ -26,12 +27,9 @@ fn smoke_run(out: &Path, threads: &str, extra: &[&str]) -> serde_json::Value {
 }
 
 #[test]
-fn the_smoke_run_writes_summary_report_figures_and_trial_csvs_whatever_the_thread_count() {
+fn the_smoke_run_writes_summary_report_figures_and_trial_csvs() {
     let dir = tempfile::tempdir().unwrap();
-    let one = smoke_run(&dir.path().join("one"), "1", &[]);
-    let two = smoke_run(&dir.path().join("two"), "2", &[]);
-    // Deterministic: the same numbers from one worker as from two.
-    assert_eq!(one, two);
+    let summary = smoke_run(&dir.path().join("one"), "2", &[]);
     for experiment in [
         "force_length",
         "force_velocity",
@@ -40,18 +38,18 @@ fn the_smoke_run_writes_summary_report_figures_and_trial_csvs_whatever_the_threa
     ] {
         for model in ["mat156", "ehtm", "vexat"] {
             assert!(
-                one[experiment][model].is_object(),
+                summary[experiment][model].is_object(),
                 "{experiment}.{model} missing"
             );
         }
     }
     // Keys the issue names, with the conventions it states.
-    let vaf = one["impedance"]["vexat"]["perturbation_1p6mm_90hz"]["vaf"]
+    let vaf = summary["impedance"]["vexat"]["perturbation_1p6mm_90hz"]["vaf"]
         .as_f64()
         .unwrap();
     assert!(vaf > 0.0 && vaf < 1.0, "vaf is a fraction: {vaf}");
     let rupture =
-        &one["active_lengthening"]["mat156"]["injury_52mm"]["27mmps"]["rupture_length_norm"];
+        &summary["active_lengthening"]["mat156"]["injury_52mm"]["27mmps"]["rupture_length_norm"];
     assert!(
         rupture.is_null(),
         "MAT_156 never reaches rupture: {rupture}"

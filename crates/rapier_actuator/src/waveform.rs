@@ -106,6 +106,9 @@ impl Waveform {
                 }
             }
             Self::PiecewiseLinear(curve) => {
+                // The slope of the segment that starts at or before `time_s`: a driver's
+                // velocity over the step that begins there (`muscle::curves::interpolate`
+                // gives the left side at a corner, the segment that ends there).
                 let (x, y) = (curve.x(), curve.y());
                 if time_s < x[0] || time_s >= x[x.len() - 1] {
                     return 0.0;

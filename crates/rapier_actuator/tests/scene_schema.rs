@@ -274,6 +274,28 @@ fn validated_values_name_their_table_field_and_value() {
     );
 }
 
+/// Magnitudes beyond any rig or body (a typo, a unit slip, a value that Rapier's `f32` would
+/// make infinite) are refused with their bound.
+#[test]
+fn absurd_magnitudes_are_refused() {
+    let (_, message, _) = error_after(
+        "gravity_m_per_s2 = [0.0, 0.0, 0.0]",
+        "gravity_m_per_s2 = [0.0, -1e300, 0.0]",
+    );
+    assert!(
+        message.ends_with("top level `gravity_m_per_s2[1]` = -1e300 is outside [-1000, 1000]"),
+        "{message}"
+    );
+    let (_, message, _) = error_after(
+        "{ link = \"carriage\", point_m = [0.0, 0.0, 0.0] }",
+        "{ link = \"carriage\", point_m = [0.0, 0.0, 1e39] }",
+    );
+    assert!(
+        message.ends_with("[muscles[0].path[1]] `point_m[2]` = 1e39 is outside [-100, 100]"),
+        "{message}"
+    );
+}
+
 #[test]
 fn duplicate_muscle_names_are_an_error_naming_both() {
     let (error, message, _) = error_after(

@@ -191,9 +191,9 @@ impl WaveformName {
     }
 }
 
-/// The keys of `[muscles.control]`.
-const CONTROL_KEYS: &[&str] = &[
-    "kind",
+/// The keys of a waveform: `waveform` and the fields of every kind of waveform
+/// ([`WaveformName::fields`]).
+const WAVEFORM_KEYS: [&str; 12] = [
     "waveform",
     "value",
     "from",
@@ -208,25 +208,30 @@ const CONTROL_KEYS: &[&str] = &[
     "column",
 ];
 
+/// The keys of `[muscles.control]`.
+const CONTROL_KEYS: [&str; 13] = with_waveform_keys(["kind"]);
+
 /// The keys of `[[drivers]]`.
-const DRIVER_KEYS: &[&str] = &[
-    "joint",
-    "body",
-    "motion",
-    "axis",
-    "waveform",
-    "value",
-    "from",
-    "to",
-    "start_s",
-    "end_s",
-    "offset",
-    "amplitude",
-    "frequency_hz",
-    "time_s",
-    "file",
-    "column",
-];
+const DRIVER_KEYS: [&str; 16] = with_waveform_keys(["joint", "body", "motion", "axis"]);
+
+/// A table's own keys followed by [`WAVEFORM_KEYS`] (`M` must be their sum: checked when the
+/// constant is evaluated, at compile time).
+const fn with_waveform_keys<const N: usize, const M: usize>(
+    own: [&'static str; N],
+) -> [&'static str; M] {
+    assert!(N + WAVEFORM_KEYS.len() == M, "M is the number of keys");
+    let mut keys = [""; M];
+    let mut i = 0;
+    while i < N {
+        keys[i] = own[i];
+        i += 1;
+    }
+    while i < M {
+        keys[i] = WAVEFORM_KEYS[i - N];
+        i += 1;
+    }
+    keys
+}
 
 /// `value`: one number (`hold`) or an array of numbers (`piecewise_linear`).
 #[derive(Debug, Clone, PartialEq)]
@@ -345,10 +350,29 @@ impl WaveformTable {
                 "frequency_hz" => fill(&mut t.frequency_hz, key, &mut map)?,
                 "time_s" => fill(&mut t.time_s, key, &mut map)?,
                 "file" => fill(&mut t.file, key, &mut map)?,
-                _ => fill(&mut t.column, key, &mut map)?, // "column", the last of `keys`
+                "column" => fill(&mut t.column, key, &mut map)?,
+                other => return Err(de::Error::unknown_field(other, keys)),
             }
         }
         Ok(t)
+    }
+
+    /// Whether the waveform field `key` was read and not yet taken.
+    fn holds(&self, key: &str) -> bool {
+        match key {
+            "value" => self.value.is_some(),
+            "from" => self.from.is_some(),
+            "to" => self.to.is_some(),
+            "start_s" => self.start_s.is_some(),
+            "end_s" => self.end_s.is_some(),
+            "offset" => self.offset.is_some(),
+            "amplitude" => self.amplitude.is_some(),
+            "frequency_hz" => self.frequency_hz.is_some(),
+            "time_s" => self.time_s.is_some(),
+            "file" => self.file.is_some(),
+            "column" => self.column.is_some(),
+            _ => false,
+        }
     }
 
     /// The waveform, from `waveform` and its fields; a field of another waveform left over is
@@ -390,21 +414,8 @@ impl WaveformTable {
                 column: required(&mut self.column, "column")?,
             },
         };
-        let left = [
-            ("value", self.value.is_some()),
-            ("from", self.from.is_some()),
-            ("to", self.to.is_some()),
-            ("start_s", self.start_s.is_some()),
-            ("end_s", self.end_s.is_some()),
-            ("offset", self.offset.is_some()),
-            ("amplitude", self.amplitude.is_some()),
-            ("frequency_hz", self.frequency_hz.is_some()),
-            ("time_s", self.time_s.is_some()),
-            ("file", self.file.is_some()),
-            ("column", self.column.is_some()),
-        ];
-        match left.iter().find(|(_, present)| *present) {
-            Some((stray, _)) => Err(format!(
+        match WAVEFORM_KEYS.iter().find(|key| self.holds(key)) {
+            Some(stray) => Err(format!(
                 "field `{stray}` does not belong to a `{}` waveform (whose fields are {})",
                 name.as_str(),
                 name.fields().join(", ")
@@ -439,7 +450,7 @@ impl<'de> Deserialize<'de> for RawControl {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         deserializer.deserialize_map(TableVisitor {
             expecting: "a control table",
-            keys: CONTROL_KEYS,
+            keys: &CONTROL_KEYS,
             build: |mut t: WaveformTable| {
                 Ok(Self {
                     kind: required(&mut t.kind, "kind")?,
@@ -454,7 +465,7 @@ impl<'de> Deserialize<'de> for RawDriver {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         deserializer.deserialize_map(TableVisitor {
             expecting: "a driver table",
-            keys: DRIVER_KEYS,
+            keys: &DRIVER_KEYS,
             build: |mut t: WaveformTable| {
                 let target = match t.joint.take() {
                     Some(joint) => {
@@ -621,4 +632,35 @@ fn push_key(path: &mut String, key: &str) {
         path.push('.');
     }
     path.push_str(key);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every waveform's fields are waveform keys, and every waveform key but `waveform` is a
+    /// field of some waveform.
+    #[test]
+    fn the_waveform_keys_are_the_waveforms_fields() {
+        let names = [
+            WaveformName::Hold,
+            WaveformName::Ramp,
+            WaveformName::Sine,
+            WaveformName::PiecewiseLinear,
+            WaveformName::Csv,
+        ];
+        for name in names {
+            for field in name.fields() {
+                assert!(WAVEFORM_KEYS.contains(field), "{field}");
+            }
+        }
+        for key in &WAVEFORM_KEYS[1..] {
+            assert!(
+                names.iter().any(|n| n.fields().contains(key)),
+                "{key} is no waveform's field"
+            );
+        }
+        assert_eq!(CONTROL_KEYS[0], "kind");
+        assert_eq!(DRIVER_KEYS[4..], WAVEFORM_KEYS);
+    }
 }

@@ -79,6 +79,17 @@ impl<'a> Table<'a> {
     }
 }
 
+/// The largest gravity a scene accepts, m/s² (100 g): no steady field of a rig or a body is
+/// stronger; a larger value is a typo or a unit slip.
+const MAX_GRAVITY_M_PER_S2: f64 = 1000.0;
+
+/// The largest coordinate of a path point, m: rigs and bodies are metres in size, and Rapier's
+/// `f32` keeps about 0.01 mm at 100 m.
+const MAX_POINT_M: f64 = 100.0;
+
+/// The largest initial joint coordinate (m or rad) and speed (m/s or rad/s) a scene accepts.
+const MAX_INITIAL_JOINT: f64 = 1000.0;
+
 /// The scene file `raw` read from `path`, validated; its muscles' models are those of
 /// `registry`.
 pub(super) fn scene_file(
@@ -88,7 +99,11 @@ pub(super) fn scene_file(
 ) -> Result<SceneFile, SceneError> {
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let top = Table::new(&path, "");
-    let gravity_m_per_s2 = top.numbers("gravity_m_per_s2", raw.gravity_m_per_s2, Bounds::Finite)?;
+    let gravity_m_per_s2 = top.numbers(
+        "gravity_m_per_s2",
+        raw.gravity_m_per_s2,
+        Bounds::Within(-MAX_GRAVITY_M_PER_S2, MAX_GRAVITY_M_PER_S2),
+    )?;
     let time_step_s = top.number("time_step_s", raw.time_step_s, Bounds::Within(1e-6, 0.1))?;
     let duration_s = top.number("duration_s", raw.duration_s, Bounds::Positive)?;
     muscle::stepping::check_run_length(time_step_s, duration_s, "duration_s").map_err(|why| {
@@ -129,8 +144,16 @@ pub(super) fn scene_file(
         .map(|(i, j)| {
             let t = Table::new(&path, &format!("initial_joints[{i}]"));
             Ok::<_, ParamError>(InitialJoint {
-                position: t.number("position", j.position, Bounds::Finite)?,
-                velocity: t.number("velocity", j.velocity, Bounds::Finite)?,
+                position: t.number(
+                    "position",
+                    j.position,
+                    Bounds::Within(-MAX_INITIAL_JOINT, MAX_INITIAL_JOINT),
+                )?,
+                velocity: t.number(
+                    "velocity",
+                    j.velocity,
+                    Bounds::Within(-MAX_INITIAL_JOINT, MAX_INITIAL_JOINT),
+                )?,
                 joint: j.joint,
             })
         })
@@ -188,7 +211,14 @@ fn muscle(
         .enumerate()
         .map(|(j, p)| {
             let t = Table::new(file, &format!("{name}.path[{j}]"));
-            Ok::<_, ParamError>((p.link, t.numbers("point_m", p.point_m, Bounds::Finite)?))
+            Ok::<_, ParamError>((
+                p.link,
+                t.numbers(
+                    "point_m",
+                    p.point_m,
+                    Bounds::Within(-MAX_POINT_M, MAX_POINT_M),
+                )?,
+            ))
         })
         .collect::<Result<_, _>>()?;
     let c = Table::new(file, &format!("{name}.control"));
