@@ -115,6 +115,45 @@ fn an_unknown_experiment_is_an_error_that_lists_the_known_ones() {
     );
 }
 
+/// More threads than trials is legal but unusual: one warning line, the run as usual, and
+/// the line `N trials (0 failed)`.
+#[test]
+fn more_threads_than_trials_is_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, stdout, stderr) = musclebench(&[
+        "run",
+        "force-length",
+        "--smoke",
+        "--quiet",
+        "--models",
+        "mat156",
+        "--threads",
+        "64",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(ok, "stdout: {stdout}\nstderr: {stderr}");
+    let line = stdout
+        .lines()
+        .find(|l| l.contains(" trials ("))
+        .unwrap_or_default();
+    let trials: usize = line.split(' ').next().unwrap().parse().unwrap();
+    assert!(
+        stdout.contains(&format!("{trials} trials (0 failed)")),
+        "{stdout}"
+    );
+    assert_eq!(
+        stderr.trim(),
+        format!(
+            "warning: --threads 64 for {trials} trials: {} threads would have nothing to do; \
+             using {trials}",
+            64 - trials
+        )
+    );
+    let (ok, _, stderr) = musclebench(&["run", "force-length", "--threads", "0", "--out", "x"]);
+    assert!(!ok && stderr.contains("0 is outside [1, 1024]"), "{stderr}");
+}
+
 #[cfg(feature = "rerun")]
 #[test]
 fn record_writes_one_rerun_recording_per_trial() {
