@@ -479,7 +479,19 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
             let options = ModelOptions {
                 initialization: initialization(init),
             };
-            let scene = rapier_actuator::SceneFile::load(&file)?;
+            let scene = rapier_actuator::SceneFile::load(&file).map_err(|e| {
+                // A human scene file is run by `human`: say so rather than list the fields.
+                if human_scene::HumanSceneFile::load(&file).is_ok() {
+                    format!(
+                        "{} is a human scene file: run it with `musclebench human --scenes {}`",
+                        file.display(),
+                        file.display()
+                    )
+                    .into()
+                } else {
+                    Box::<dyn std::error::Error>::from(e)
+                }
+            })?;
             // Unusual but legal settings, before the run.
             for warning in scene.warnings() {
                 eprintln!("warning: {}: {warning}", file.display());

@@ -315,3 +315,21 @@ fn a_muscle_leaving_its_range_is_reported_once() {
     assert_eq!(summary["validity"], serde_json::json!({}), "{summary}");
     assert!(!err.contains("warning:"), "{err}");
 }
+
+/// A human scene file given to `scene` is an error that says which command runs it.
+#[test]
+fn a_human_scene_file_is_pointed_to_the_human_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/human/sled_2g5.toml"
+    );
+    let (ok, _, stderr) = musclebench(&["scene", file, "--out", dir.path().to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        stderr.contains(&format!(
+            "{file} is a human scene file: run it with `musclebench human --scenes {file}`"
+        )),
+        "{stderr}"
+    );
+}

@@ -137,6 +137,14 @@ fn masses_and_inertias_must_be_physical() {
     );
     let message = refused(&urdf(&[("a", &with("1", "0"))], &[]));
     assert!(message.contains("positive principal moments"), "{message}");
+    // Magnitudes that Rapier's f32 would make infinite, or that no body has.
+    let message = refused(&urdf(&[("a", &with("1e300", "1"))], &[]));
+    assert!(
+        message.contains("mass = 1e300 kg: masses must be finite and non-negative, at most 1e6 kg"),
+        "{message}"
+    );
+    let message = refused(&urdf(&[("a", &with("1", "1e39"))], &[]));
+    assert!(message.contains("inertia entry = 1e39"), "{message}");
     // 1, 1, 2 is a thin disc about its axis: allowed.
     load(&urdf(&[("a", &with("1", "2"))], &[])).expect("a thin disc");
 }
@@ -209,6 +217,16 @@ fn origins_axes_limits_and_shapes_must_be_meaningful() {
             r#"lower="-0.1" upper="0.1""#,
             r#"lower="-inf" upper="0.1""#,
             r#"<limit lower="-inf" upper="0.1">"#,
+        ),
+        (
+            r#"<origin xyz="0 0 0" rpy="0 0 0"/>"#,
+            r#"<origin xyz="2e6 0 0" rpy="0 0 0"/>"#,
+            r#"joint `slide`: <origin xyz="2000000 0 0">: an origin must be finite, within ±1e6"#,
+        ),
+        (
+            r#"<box size="0.01 0.02 0.02"/>"#,
+            r#"<box size="0.01 1e300 0.02"/>"#,
+            "must be finite and positive, at most 1e6 m",
         ),
         (
             r#"effort="1000""#,

@@ -6,6 +6,8 @@
 //! * Every joint names a parent and a child link of the file, different links, and no link is
 //!   the child of two joints; following the joints from child to parent never returns to a
 //!   link already passed (the links form a forest).
+//! * Every number lies within ±[`MAX_MAGNITUDE`] (Rapier computes in `f32`, which turns 1e39
+//!   into infinity and keeps no millimetre beyond 1e4 m; no rig or body comes near).
 //! * Every link's mass is finite and non-negative. A link of mass 0 is a frame: its inertia
 //!   must be 0 too. A link with mass has an inertia matrix whose principal moments are finite
 //!   and positive and satisfy the triangle inequality (each at most the sum of the other two,
@@ -20,6 +22,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use muscle::error::readable_number;
 use nalgebra::Matrix3;
 
 use super::SkeletonError;
@@ -28,6 +31,15 @@ use super::SkeletonError;
 /// may exceed the sum of the other two by this fraction of that sum (rounded inertias of thin
 /// rods and plates sit on the bound).
 pub const TRIANGLE_TOLERANCE: f64 = 1e-6;
+
+/// The largest magnitude of any number of a URDF: lengths (m), masses (kg), inertias (kg m²),
+/// limits, efforts and velocities.
+pub const MAX_MAGNITUDE: f64 = 1e6;
+
+/// Whether `value` is finite and within ±[`MAX_MAGNITUDE`].
+fn bounded(value: f64) -> bool {
+    value.is_finite() && value.abs() <= MAX_MAGNITUDE
+}
 
 /// Checks `robot`, read from `file`, against the rules of this module.
 pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonError> {
@@ -121,10 +133,10 @@ pub(crate) fn check(robot: &urdf_rs::Robot, file: &Path) -> Result<(), SkeletonE
 /// The rule for an `<origin>`: finite `xyz` and `rpy`; the problem in words otherwise.
 fn check_origin(origin: &urdf_rs::Pose) -> Result<(), String> {
     for (name, values) in [("xyz", &origin.xyz), ("rpy", &origin.rpy)] {
-        if values.iter().any(|v| !v.is_finite()) {
-            let [a, b, c] = **values;
+        if values.iter().any(|v| !bounded(*v)) {
+            let [a, b, c] = values.map(readable_number);
             return Err(format!(
-                "<origin {name}=\"{a} {b} {c}\">: an origin must be finite"
+                "<origin {name}=\"{a} {b} {c}\">: an origin must be finite, within ±1e6"
             ));
         }
     }
@@ -134,10 +146,12 @@ fn check_origin(origin: &urdf_rs::Pose) -> Result<(), String> {
 /// The rule for a collision shape's sizes; the problem in words otherwise.
 fn check_geometry(geometry: &urdf_rs::Geometry) -> Result<(), String> {
     use urdf_rs::Geometry;
-    let positive = |name: &str, value: f64| match value.is_finite() && value > 0.0 {
+    let positive = |name: &str, value: f64| match bounded(value) && value > 0.0 {
         true => Ok(()),
         false => Err(format!(
-            "{name} = {value}: a collision shape's sizes must be finite and positive"
+            "{name} = {}: a collision shape's sizes must be finite and positive, at most \
+             1e6 m",
+            readable_number(value)
         )),
     };
     match geometry {
@@ -148,20 +162,20 @@ fn check_geometry(geometry: &urdf_rs::Geometry) -> Result<(), String> {
         }
         Geometry::Capsule { radius, length } => {
             positive("<capsule> radius", *radius)?;
-            match length.is_finite() && *length >= 0.0 {
+            match bounded(*length) && *length >= 0.0 {
                 true => Ok(()),
                 false => Err(format!(
                     "<capsule> length = {length}: a capsule's length must be finite and \
-                     non-negative"
+                     non-negative, at most 1e6 m"
                 )),
             }
         }
         Geometry::Sphere { radius } => positive("<sphere> radius", *radius),
         Geometry::Mesh { scale, .. } => match scale {
-            Some(scale) if scale.iter().any(|v| !v.is_finite()) => {
-                let [a, b, c] = **scale;
+            Some(scale) if scale.iter().any(|v| !bounded(*v)) => {
+                let [a, b, c] = scale.map(readable_number);
                 Err(format!(
-                    "<mesh scale=\"{a} {b} {c}\">: a mesh's scale must be finite"
+                    "<mesh scale=\"{a} {b} {c}\">: a mesh's scale must be finite, within ±1e6"
                 ))
             }
             _ => Ok(()),
@@ -187,16 +201,19 @@ fn check_axis_and_limits(joint: &urdf_rs::Joint) -> Result<(), String> {
     }
     let limit = &joint.limit;
     let (lower, upper) = (limit.lower, limit.upper);
-    if !(lower.is_finite() && upper.is_finite() && lower <= upper) {
+    if !(bounded(lower) && bounded(upper) && lower <= upper) {
+        let (lower, upper) = (readable_number(lower), readable_number(upper));
         return Err(format!(
             "<limit lower=\"{lower}\" upper=\"{upper}\">: limits must be finite with lower <= \
-             upper"
+             upper, within ±1e6"
         ));
     }
     for (name, value) in [("effort", limit.effort), ("velocity", limit.velocity)] {
-        if !(value.is_finite() && value >= 0.0) {
+        if !(bounded(value) && value >= 0.0) {
+            let value = readable_number(value);
             return Err(format!(
-                "<limit {name}=\"{value}\">: a limit's {name} must be finite and non-negative"
+                "<limit {name}=\"{value}\">: a limit's {name} must be finite and non-negative, \
+                 at most 1e6"
             ));
         }
     }
@@ -208,14 +225,16 @@ fn check_inertial(inertial: &urdf_rs::Inertial) -> Result<(), String> {
     let mass = inertial.mass.value;
     let i = &inertial.inertia;
     let entries = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
-    if !mass.is_finite() || mass < 0.0 {
+    if !bounded(mass) || mass < 0.0 {
         return Err(format!(
-            "mass = {mass} kg: masses must be finite and non-negative"
+            "mass = {} kg: masses must be finite and non-negative, at most 1e6 kg",
+            readable_number(mass)
         ));
     }
-    if let Some(value) = entries.iter().find(|v| !v.is_finite()) {
+    if let Some(value) = entries.iter().find(|v| !bounded(**v)) {
         return Err(format!(
-            "inertia entry = {value}: inertia entries must be finite"
+            "inertia entry = {}: inertia entries must be finite, within ±1e6 kg m²",
+            readable_number(*value)
         ));
     }
     if mass == 0.0 {
