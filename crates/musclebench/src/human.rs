@@ -205,11 +205,9 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
         }
     }
     for r in &results {
-        let file = out.join("human").join(&r.scene).join(format!(
-            "{}_{}.csv",
-            r.model.name(),
-            r.control.name()
-        ));
+        let file = out
+            .join(&r.scene)
+            .join(format!("{}_{}.csv", r.model.name(), r.control.name()));
         write_file(&file, &series_csv(r))?;
     }
     let summary = summary_json(&results, &failed, &options.settings);

@@ -13,7 +13,8 @@ use musclebench::simulate::{SimulateOptions, simulate};
 #[command(
     name = "musclebench",
     version,
-    about = "Muscle models of the cat-soleus benchmark"
+    about = "Three muscle models (MAT_156, EHTM, VEXAT): the cat-soleus benchmark of Millard et \
+             al. 2024, one muscle or many in a Rapier world, and human-body sled and fall scenes"
 )]
 struct Cli {
     #[command(subcommand)]

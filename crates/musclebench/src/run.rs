@@ -46,7 +46,9 @@ pub struct BenchmarkOptions {
 pub enum RunError {
     /// An unknown experiment name.
     #[error(
-        "unknown experiment `{0}`: expected force-length, force-velocity, active-lengthening, impedance or all"
+        "unknown experiment `{0}`{hint}: expected force-length, force-velocity, \
+         active-lengthening, impedance or all",
+        hint = suggestion(.0)
     )]
     UnknownExperiment(String),
     /// The benchmark failed.
@@ -58,6 +60,25 @@ pub enum RunError {
     /// The output cannot be prepared or put in place.
     #[error(transparent)]
     Place(#[from] OutputError),
+}
+
+/// The experiments by their command names.
+const EXPERIMENT_NAMES: [&str; 5] = [
+    "force-length",
+    "force-velocity",
+    "active-lengthening",
+    "impedance",
+    "all",
+];
+
+/// ` (did you mean `force-length`?)` for a name spelled as the output folder (`force_length`)
+/// or in other case; empty otherwise.
+fn suggestion(name: &str) -> String {
+    let spelled = name.trim().to_lowercase().replace(['_', ' '], "-");
+    EXPERIMENT_NAMES
+        .iter()
+        .find(|known| **known == spelled)
+        .map_or_else(String::new, |known| format!(" (did you mean `{known}`?)"))
 }
 
 /// What a finished run reports.

@@ -57,8 +57,8 @@ fn one_sled_and_one_fall_write_summary_report_plots_and_csvs() {
     for file in [
         "sled_2g5_head_excursion.png",
         "fall_impact_velocities.png",
-        "human/sled_2g5/mat156_relaxed.csv",
-        "human/fall_sideways/mat156_relaxed.csv",
+        "sled_2g5/mat156_relaxed.csv",
+        "fall_sideways/mat156_relaxed.csv",
     ] {
         let meta = std::fs::metadata(dir.path().join(file)).unwrap();
         assert!(meta.len() > 100, "{file}");
@@ -128,11 +128,7 @@ fn umat43_reflex_runs_vexat_with_its_own_reflex_and_no_other_model() {
     );
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(report.contains("umat43-reflex"), "{report}");
-    assert!(
-        dir.path()
-            .join("human/sled_2g5/vexat_umat43-reflex.csv")
-            .exists()
-    );
+    assert!(dir.path().join("sled_2g5/vexat_umat43-reflex.csv").exists());
 }
 
 #[test]
@@ -260,7 +256,7 @@ fn a_failed_run_is_listed_and_the_exit_status_is_3() {
     let info: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("run_info.json")).unwrap()).unwrap();
     assert_eq!(info["failed"].as_array().unwrap().len(), 1, "{info}");
-    assert!(out.join("human/short_sled/mat156_off.csv").is_file());
+    assert!(out.join("short_sled/mat156_off.csv").is_file());
 }
 
 /// Two scenes whose outputs would share a name, and a file that is not a scene, stop the batch

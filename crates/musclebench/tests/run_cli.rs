@@ -113,6 +113,14 @@ fn an_unknown_experiment_is_an_error_that_lists_the_known_ones() {
         stderr.contains("unknown experiment `stiffness`") && stderr.contains("force-velocity"),
         "{stderr}"
     );
+    // The output folder's spelling gets the command's name suggested.
+    let (ok, _, stderr) =
+        musclebench(&["run", "force_length", "--out", dir.path().to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("unknown experiment `force_length` (did you mean `force-length`?)"),
+        "{stderr}"
+    );
 }
 
 /// More threads than trials is legal but unusual: one warning line, the run as usual, and
