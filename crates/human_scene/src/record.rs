@@ -3,18 +3,24 @@
 //! Through `rapier_actuator`'s scene recorder, on the `sim_time` timeline: every link (and the
 //! sled, the floor) under `world/bodies/<link>` with its contact shapes, the muscles as lines
 //! through their path points in `world/muscles` (labelled with their names) coloured by force
-//! (blue at 0 to red at [`MUSCLE_FORCE_SCALE_N`]), the muscles' forces, lengths, velocities and activations under
-//! `plots/muscles/<series>` (one series per muscle). Added here: the belt bands under `world/belts/<name>` coloured by tension
+//! (blue at 0 to red at [`MUSCLE_FORCE_SCALE_N`]), the muscles' forces, lengths, velocities and
+//! activations under `plots/muscles/<region>/<series>` (one series per muscle; regions `neck`,
+//! `trunk`, `arm`, `leg`). Added here: the belt bands under `world/belts/<name>` coloured by tension
 //! and `plots/belts/<name>/tension_n`; the run's summary quantities as time series under
 //! `plots/summary/` (sled: excursions and head pitch; falls: pelvis and head heights, hip
 //! contact force); first floor contacts of the pelvis, head and a hand as points at
 //! `world/events` and lines of the `events` text log. The world is declared y-up.
+//!
+//! The recording opens in its own layout: the body in a large 3D view beside the summary
+//! quantities (sled: excursions, head pitch, belt tensions; fall: heights, hip contact force)
+//! and the muscle forces and activations as tabs, one per region, on the `sim_time` timeline.
 
 use std::path::Path;
 
 use rapier_actuator::record::{RecordError, RecordView, SceneRecorder};
 use rapier3d::dynamics::RigidBodyHandle;
 
+use crate::muscles::Region;
 use crate::run::{HumanRun, ObserverError, RunObserver};
 
 /// Muscle force drawn fully red, N.
@@ -22,6 +28,17 @@ pub const MUSCLE_FORCE_SCALE_N: f64 = 1000.0;
 
 /// Belt tension drawn fully red, N.
 pub const BELT_TENSION_SCALE_N: f64 = 2000.0;
+
+/// The region a muscle's plots are grouped under: `neck`, `trunk`, `arm` (the elbow groups) or
+/// `leg`.
+fn plot_region(muscle: &crate::muscles::BodyMuscle) -> &'static str {
+    match muscle.region {
+        Region::Neck => "neck",
+        Region::Trunk => "trunk",
+        Region::Limb if muscle.group.starts_with("elbow") => "arm",
+        Region::Limb => "leg",
+    }
+}
 
 /// A Rerun recording of one run, a record every `every` steps.
 pub struct HumanRecorder {
@@ -54,9 +71,54 @@ impl HumanRecorder {
             time_s: run.time_s(),
             step: run.steps_taken(),
         };
-        let recorder = SceneRecorder::to_file_with_combined_plots(path, view)?
-            .with_force_scale_n(MUSCLE_FORCE_SCALE_N)
-            .with_y_up()?;
+        let recorder = SceneRecorder::to_file_with_grouped_plots(path, view, |name| {
+            run.body_muscles()
+                .iter()
+                .find(|m| m.name == name)
+                .map_or("other", plot_region)
+                .to_string()
+        })?
+        .with_force_scale_n(MUSCLE_FORCE_SCALE_N)
+        .with_y_up()?;
+        let entities = |names: &[&str]| -> Vec<String> {
+            names
+                .iter()
+                .map(|n| format!("/plots/summary/{n}"))
+                .collect()
+        };
+        let plots: Vec<(String, Vec<String>)> = if run.sled().is_some() {
+            vec![
+                (
+                    "excursions relative to the sled (m)".to_string(),
+                    entities(&[
+                        "head_excursion_m",
+                        "t1_excursion_m",
+                        "pelvis_excursion_m",
+                        "sled_displacement_m",
+                    ]),
+                ),
+                (
+                    "head pitch (deg)".to_string(),
+                    entities(&["head_pitch_deg"]),
+                ),
+                (
+                    "belt tension (N)".to_string(),
+                    vec!["/plots/belts/**".to_string()],
+                ),
+            ]
+        } else {
+            vec![
+                (
+                    "heights (m)".to_string(),
+                    entities(&["pelvis_height_m", "head_height_m"]),
+                ),
+                (
+                    "hip contact force (N)".to_string(),
+                    entities(&["hip_contact_force_n"]),
+                ),
+            ]
+        };
+        recorder.send_layout(view, &plots)?;
         let contacts = ["pelvis", "head", "hand"]
             .iter()
             .map(|l| (l.to_string(), false))

@@ -55,7 +55,8 @@ fn sled_recording_reads_back() {
     assert_eq!(count("/world/bodies/head"), 11, "{rows:?}");
     assert_eq!(count("/world/bodies/sled"), 11, "{rows:?}");
     assert_eq!(count("/world/muscles"), 11, "{rows:?}");
-    assert_eq!(count("/plots/muscles/force_n"), 11 + 1, "{rows:?}"); // + the static names
+    assert_eq!(count("/plots/muscles/neck/force_n"), 11 + 1, "{rows:?}"); // + the static names
+    assert_eq!(count("/plots/muscles/leg/activation"), 11 + 1, "{rows:?}");
     assert_eq!(count("/world/belts/shoulder"), 11, "{rows:?}");
     assert_eq!(count("/plots/belts/lap/tension_n"), 11, "{rows:?}");
     assert_eq!(count("/plots/summary/head_excursion_m"), 11, "{rows:?}");

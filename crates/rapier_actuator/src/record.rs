@@ -5,8 +5,11 @@
 //! strip through its path points under `world/muscles/<name>` coloured from blue (slack) to red
 //! (at or above the force scale), and the muscle scalars as time series under
 //! `plots/<name>/{force_n,length_m,velocity_m_per_s,activation}` (or, for many muscles,
-//! `plots/muscles/<series>` with one series per muscle); a warning on `events/validity` the first
-//! time a muscle's model runs outside its documented range.
+//! `plots/muscles/<group>/<series>` with one series per muscle of the group); a warning on
+//! `events/validity` the first time a muscle's model runs outside its documented range.
+//!
+//! [`SceneRecorder::send_layout`] puts a viewer layout (a Rerun blueprint) in the recording: a
+//! large 3D view of `world` beside a column of time-series views, on the `sim_time` timeline.
 
 use std::path::Path;
 
@@ -63,9 +66,19 @@ impl Scene {
 pub struct SceneRecorder {
     stream: rerun::RecordingStream,
     force_scale_n: f64,
-    combined_plots: bool,
+    /// For grouped plots, the groups in order of first appearance and each muscle's group (in
+    /// the muscle set's order); `None` for one plot entity per muscle and series.
+    groups: Option<PlotGroups>,
     /// The muscles whose leaving their model's range is already on `events/validity`.
     reported_out_of_range: std::cell::RefCell<Vec<crate::set::MuscleHandle>>,
+}
+
+/// The groups of grouped muscle plots.
+struct PlotGroups {
+    /// Group names, in order of first appearance.
+    names: Vec<String>,
+    /// Each muscle's group (an index into `names`), in the muscle set's order.
+    of_muscle: Vec<usize>,
 }
 
 /// The muscle series of a recording, in the order they are logged.
@@ -82,37 +95,145 @@ pub const DEFAULT_FORCE_SCALE_N: f64 = 40.0;
 
 impl SceneRecorder {
     /// Starts a recording of `scene` into the file `path` and logs its static parts
-    /// (coordinate frame, collider shapes, series styles).
+    /// (coordinate frame, collider shapes, series styles) and its viewer layout
+    /// ([`SceneRecorder::send_layout`] with no plots besides the muscles').
     pub fn to_file(path: &Path, scene: RecordView<'_>) -> Result<Self, RecordError> {
+        let recorder = Self::start(path, scene, None)?;
+        recorder.send_layout(scene, &[])?;
+        Ok(recorder)
+    }
+
+    /// As [`SceneRecorder::to_file`], but all muscles are one entity of line strips
+    /// (`world/muscles`, labelled with the muscle names) and their series are plotted as four
+    /// entities per group of muscles (`group_of` names each muscle's group), with one series
+    /// per muscle, `plots/muscles/<group>/{force_n,length_m,velocity_m_per_s,activation}`,
+    /// instead of five entities per muscle: far smaller recordings for many muscles, and plots
+    /// whose legends stay readable. It sends no layout: call [`SceneRecorder::send_layout`]
+    /// with the plots of your own beside the muscles'.
+    pub fn to_file_with_grouped_plots(
+        path: &Path,
+        scene: RecordView<'_>,
+        group_of: impl Fn(&str) -> String,
+    ) -> Result<Self, RecordError> {
+        let mut names: Vec<String> = Vec::new();
+        let mut of_muscle = Vec::new();
+        for (_, actuator) in scene.muscles.iter() {
+            let group = group_of(actuator.name());
+            let index = names.iter().position(|g| *g == group).unwrap_or_else(|| {
+                names.push(group);
+                names.len() - 1
+            });
+            of_muscle.push(index);
+        }
+        Self::start(path, scene, Some(PlotGroups { names, of_muscle }))
+    }
+
+    fn start(
+        path: &Path,
+        scene: RecordView<'_>,
+        groups: Option<PlotGroups>,
+    ) -> Result<Self, RecordError> {
         let stream = rerun::RecordingStreamBuilder::new("musclebench").save(path)?;
         let recorder = Self {
             stream,
             force_scale_n: DEFAULT_FORCE_SCALE_N,
-            combined_plots: false,
+            groups,
             reported_out_of_range: Default::default(),
         };
         recorder.log_static(scene)?;
         Ok(recorder)
     }
 
-    /// As [`SceneRecorder::to_file`], but all muscles are one entity of line strips
-    /// (`world/muscles`, labelled with the muscle names) and their series are plotted as four
-    /// entities with one series per muscle,
-    /// `plots/muscles/{force_n,length_m,velocity_m_per_s,activation}`, instead of five entities
-    /// per muscle: far smaller recordings for many muscles.
-    pub fn to_file_with_combined_plots(
-        path: &Path,
+    /// The muscle plot views of this recording, `(title, entity paths)` per view: for
+    /// grouped plots a force view and an activation view per group, otherwise one view each of
+    /// every muscle's force, length and activation.
+    pub fn muscle_plot_views(&self, scene: RecordView<'_>) -> Vec<(String, Vec<String>)> {
+        match &self.groups {
+            Some(groups) => ["force_n", "activation"]
+                .iter()
+                .flat_map(|series| {
+                    groups.names.iter().map(move |g| {
+                        let what = if *series == "force_n" {
+                            "force (N)"
+                        } else {
+                            "activation"
+                        };
+                        (
+                            format!("{g}: {what}"),
+                            vec![format!("/plots/muscles/{g}/{series}")],
+                        )
+                    })
+                })
+                .collect(),
+            None => [
+                ("force_n", "muscle force (N)"),
+                ("length_m", "path length (m)"),
+                ("activation", "activation"),
+            ]
+            .iter()
+            .map(|(series, title)| {
+                let entities = scene
+                    .muscles
+                    .iter()
+                    .map(|(_, a)| format!("/plots/{}/{series}", a.name()))
+                    .collect();
+                (title.to_string(), entities)
+            })
+            .collect(),
+        }
+    }
+
+    /// Puts a viewer layout into the recording, active when it opens: the 3D view of `world`
+    /// (three fifths of the width) beside a column of `plots` (`(title, entity paths)`, one
+    /// time-series view each, top to bottom), then the [muscle
+    /// plots](SceneRecorder::muscle_plot_views) as tabs (for grouped plots a row of force tabs
+    /// and a row of activation tabs), on the `sim_time` timeline, with the blueprint and
+    /// selection panels collapsed.
+    pub fn send_layout(
+        &self,
         scene: RecordView<'_>,
-    ) -> Result<Self, RecordError> {
-        let stream = rerun::RecordingStreamBuilder::new("musclebench").save(path)?;
-        let recorder = Self {
-            stream,
-            force_scale_n: DEFAULT_FORCE_SCALE_N,
-            combined_plots: true,
-            reported_out_of_range: Default::default(),
+        plots: &[(String, Vec<String>)],
+    ) -> Result<(), RecordError> {
+        use rerun::blueprint::{
+            Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, Horizontal,
+            SelectionPanel, Spatial3DView, Tabs, TimePanel, TimeSeriesView, Vertical,
+            components::PanelState,
         };
-        recorder.log_static(scene)?;
-        Ok(recorder)
+        let view = |(title, entities): &(String, Vec<String>)| -> ContainerLike {
+            TimeSeriesView::new(title.clone())
+                .with_contents(entities.clone())
+                .into()
+        };
+        let mut column: Vec<ContainerLike> = plots.iter().map(view).collect();
+        let muscles = self.muscle_plot_views(scene);
+        match &self.groups {
+            Some(groups) => {
+                for row in muscles.chunks(groups.names.len().max(1)) {
+                    column.push(Tabs::new(row.iter().map(view)).into());
+                }
+            }
+            None => column.extend(muscles.iter().map(view)),
+        }
+        let rows = column.len();
+        let root = Horizontal::new([
+            Spatial3DView::new("world").with_origin("/world").into(),
+            Vertical::new(column)
+                .with_row_shares(vec![1.0; rows])
+                .into(),
+        ])
+        .with_column_shares([3.0, 2.0]);
+        Blueprint::new(root)
+            .with_time_panel(TimePanel::new().with_timeline("sim_time"))
+            .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+            .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
+            .send(
+                &self.stream,
+                BlueprintActivation {
+                    make_active: true,
+                    make_default: true,
+                },
+            )?;
+        Ok(())
     }
 
     /// Sets the force drawn fully red, N.
@@ -157,18 +278,21 @@ impl SceneRecorder {
                 self.log_shape(&path, collider.shape(), &local)?;
             }
         }
-        if self.combined_plots {
-            let names: Vec<String> = scene
-                .muscles
-                .iter()
-                .map(|(_, a)| a.name().to_string())
-                .collect();
-            for (series, _) in MUSCLE_SERIES {
-                self.stream.log_static(
-                    format!("plots/muscles/{series}"),
-                    &rerun::SeriesLines::new()
-                        .with_names(names.iter().map(|n| format!("{n} {series}"))),
-                )?;
+        if let Some(groups) = &self.groups {
+            for (g, group) in groups.names.iter().enumerate() {
+                let names: Vec<String> = scene
+                    .muscles
+                    .iter()
+                    .zip(&groups.of_muscle)
+                    .filter(|(_, of)| **of == g)
+                    .map(|((_, a), _)| a.name().to_string())
+                    .collect();
+                for (series, _) in MUSCLE_SERIES {
+                    self.stream.log_static(
+                        format!("plots/muscles/{group}/{series}"),
+                        &rerun::SeriesLines::new().with_names(names.clone()),
+                    )?;
+                }
             }
             return Ok(());
         }
@@ -275,9 +399,11 @@ impl SceneRecorder {
                 ),
             )?;
         }
-        let mut combined: [Vec<f64>; 4] = Default::default();
+        let group_count = self.groups.as_ref().map_or(0, |g| g.names.len());
+        // Per group, per series, the values of the group's muscles.
+        let mut grouped: Vec<[Vec<f64>; 4]> = vec![Default::default(); group_count];
         let (mut strips, mut colours, mut labels) = (Vec::new(), Vec::new(), Vec::new());
-        for (_, actuator) in scene.muscles.iter() {
+        for (index, (_, actuator)) in scene.muscles.iter().enumerate() {
             let name = actuator.name();
             let points: Vec<[f32; 3]> = actuator
                 .kinematics()
@@ -296,9 +422,10 @@ impl SceneRecorder {
                     _ => (0.0, f64::NAN, f64::NAN, 0.0),
                 };
             let values = [force, length, velocity, activation];
-            if self.combined_plots {
+            if let Some(groups) = &self.groups {
+                let group = &mut grouped[groups.of_muscle[index]];
                 for (k, v) in values.into_iter().enumerate() {
-                    combined[k].push(v);
+                    group[k].push(v);
                 }
                 strips.push(points);
                 colours.push(force_colour(force, self.force_scale_n));
@@ -319,7 +446,7 @@ impl SceneRecorder {
             }
         }
         self.log_validity(scene)?;
-        if self.combined_plots {
+        if let Some(groups) = &self.groups {
             rec.log(
                 "world/muscles",
                 &rerun::LineStrips3D::new(strips)
@@ -328,11 +455,13 @@ impl SceneRecorder {
                     .with_labels(labels)
                     .with_show_labels(false),
             )?;
-            for ((series, _), values) in MUSCLE_SERIES.iter().zip(combined) {
-                rec.log(
-                    format!("plots/muscles/{series}"),
-                    &rerun::Scalars::new(values),
-                )?;
+            for (group, series_values) in groups.names.iter().zip(grouped) {
+                for ((series, _), values) in MUSCLE_SERIES.iter().zip(series_values) {
+                    rec.log(
+                        format!("plots/muscles/{group}/{series}"),
+                        &rerun::Scalars::new(values),
+                    )?;
+                }
             }
         }
         Ok(())

@@ -31,9 +31,19 @@ fn recording_reads_back() {
     let reader = std::io::BufReader::new(std::fs::File::open(&path).unwrap());
     let mut rows: BTreeMap<String, usize> = BTreeMap::new();
     let mut components: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut blueprint_entities: Vec<String> = Vec::new();
+    let mut activated = false;
     for message in re_log_encoding::DecoderApp::decode_eager(reader).unwrap() {
-        if let re_log_types::LogMsg::ArrowMsg(_, arrow) = message.unwrap() {
+        let message = message.unwrap();
+        if let re_log_types::LogMsg::BlueprintActivationCommand(command) = &message {
+            activated = command.make_active;
+        }
+        if let re_log_types::LogMsg::ArrowMsg(store, arrow) = message {
             let chunk = re_chunk::Chunk::from_arrow_msg(&arrow).unwrap();
+            if store.kind() == re_log_types::StoreKind::Blueprint {
+                blueprint_entities.push(chunk.entity_path().to_string());
+                continue;
+            }
             let entity = chunk.entity_path().to_string();
             *rows.entry(entity.clone()).or_default() += chunk.num_rows();
             components
@@ -42,6 +52,17 @@ fn recording_reads_back() {
                 .extend(chunk.component_descriptors().map(|d| d.to_string()));
         }
     }
+    // The viewer layout came with it: a blueprint with a 3D view and the time panel, active
+    // when the file opens.
+    assert!(activated, "no active blueprint");
+    assert!(
+        blueprint_entities.iter().any(|e| e.contains("view")),
+        "{blueprint_entities:?}"
+    );
+    assert!(
+        blueprint_entities.iter().any(|e| e.contains("time_panel")),
+        "{blueprint_entities:?}"
+    );
     let count = |entity: &str| rows.get(entity).copied().unwrap_or(0);
     // One transform per step for each link, one line strip and one scalar per series.
     assert_eq!(count("/world/bodies/carriage"), steps + 1, "{rows:?}");
