@@ -2,6 +2,10 @@
 //! measurements; the joints stay within their ranges (up to the end stops' and limits'
 //! compliance) in every run; and the fall measurements are those of a fall (the body lands; the
 //! hip force is that of the compliant hip contact).
+//!
+//! A debug build (the plain `cargo test`) runs a sample of 8 of the 48, in which every scene,
+//! model and control mode appears (a 1.5 s fall takes about a minute unoptimised); a release
+//! build (`cargo test --release -p human_scene --test all_runs`, which CI runs) runs all 48.
 
 use std::path::Path;
 
@@ -11,13 +15,47 @@ use human_scene::metrics::Metrics;
 use human_scene::{ControlMode, ControlSettings, RunSpec};
 use muscle::ModelId;
 
+/// Whether run `(scene, model, control)` (indices) is in the debug build's sample: two per
+/// scene, with the models and the control modes in turn, so that each appears at least twice.
+fn sampled(scene: usize, model: usize, control: usize) -> bool {
+    (0..2).any(|k| model == (2 * scene + k) % 3 && control == (2 * scene + k) % 4)
+}
+
+#[test]
+fn the_debug_sample_covers_every_scene_model_and_control_mode() {
+    let sample: Vec<(usize, usize, usize)> = (0..4)
+        .flat_map(|s| (0..3).flat_map(move |m| (0..4).map(move |c| (s, m, c))))
+        .filter(|&(s, m, c)| sampled(s, m, c))
+        .collect();
+    assert_eq!(sample.len(), 8, "{sample:?}");
+    for s in 0..4 {
+        assert_eq!(sample.iter().filter(|r| r.0 == s).count(), 2, "scene {s}");
+    }
+    for m in 0..3 {
+        assert!(sample.iter().filter(|r| r.1 == m).count() >= 2, "model {m}");
+    }
+    for c in 0..4 {
+        assert!(
+            sample.iter().filter(|r| r.2 == c).count() >= 2,
+            "control {c}"
+        );
+    }
+}
+
 #[test]
 fn every_scene_model_and_control_mode() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/human");
+    let everything = !cfg!(debug_assertions);
     let mut plan = Vec::new();
-    for scene in ["sled_2g5", "sled_5g", "fall_sideways", "fall_backward"] {
-        for model in ModelId::BUILTIN {
-            for control in ControlMode::ALL {
+    for (s, scene) in ["sled_2g5", "sled_5g", "fall_sideways", "fall_backward"]
+        .iter()
+        .enumerate()
+    {
+        for (m, model) in ModelId::BUILTIN.into_iter().enumerate() {
+            for (c, control) in ControlMode::ALL.into_iter().enumerate() {
+                if !(everything || sampled(s, m, c)) {
+                    continue;
+                }
                 plan.push(PlannedRun {
                     scene: dir.join(format!("{scene}.toml")),
                     spec: RunSpec {
@@ -31,7 +69,7 @@ fn every_scene_model_and_control_mode() {
     }
     let threads = std::thread::available_parallelism().map_or(2, usize::from);
     let results = run_all(&plan, threads, &|_, _| {});
-    assert_eq!(results.len(), 48);
+    assert_eq!(results.len(), if everything { 48 } else { 8 });
     for (planned, result) in plan.iter().zip(results) {
         let label = format!(
             "{} {} {}",

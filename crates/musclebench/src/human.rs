@@ -62,7 +62,7 @@ pub enum HumanError {
         source: figure::FigureError,
     },
     /// `--record` in a build without Rerun.
-    #[error("--record: this musclebench was built without the `rerun` feature")]
+    #[error("--record: {}", crate::NO_RERUN)]
     NoRerun,
     /// The output cannot be prepared or put in place.
     #[error(transparent)]

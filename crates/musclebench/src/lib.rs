@@ -28,6 +28,14 @@
 //! # Ok::<(), musclebench::simulate::SimulateError>(())
 //! ```
 
+/// The message of a `--record` asked of a build without the `rerun` feature (opt-in, because
+/// the Rerun stack is by far the largest part of a build): the command that gives a binary
+/// that can record.
+pub const NO_RERUN: &str = "this musclebench was built without the `rerun` feature, so it \
+    cannot record: build one that can with `cargo build --release --locked -p musclebench \
+    --features rerun` (then target/release/musclebench), or record in one step with \
+    `bash scripts/record.sh`";
+
 pub mod human;
 pub mod input;
 pub mod moment_arms;

@@ -271,6 +271,17 @@ fn main() -> ExitCode {
     }
 }
 
+impl Command {
+    /// Whether the command was asked to write a Rerun recording.
+    fn records(&self) -> bool {
+        match self {
+            Command::Human { record, .. } | Command::Run { record, .. } => *record,
+            Command::Scene { record, .. } => record.is_some(),
+            _ => false,
+        }
+    }
+}
+
 /// The most worker threads `--threads` accepts.
 const MAX_THREADS: usize = 1024;
 
@@ -308,6 +319,10 @@ fn written(out: &std::path::Path, files: &[std::path::PathBuf]) -> String {
 
 /// Runs the command: `SUCCESS`, or [`SOME_FAILED`] where some of its runs failed.
 fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    // A recording this build cannot make is refused before any work (and any folder).
+    if !cfg!(feature = "rerun") && cli.command.records() {
+        return Err(format!("--record: {}", musclebench::NO_RERUN).into());
+    }
     match cli.command {
         Command::Human {
             out,

@@ -50,7 +50,7 @@ pub enum SceneRunError {
         source: rapier_actuator::record::RecordError,
     },
     /// A recording was asked for, but this build has no Rerun support.
-    #[error("{file}: this musclebench was built without the `rerun` feature")]
+    #[error("{file}: {}", crate::NO_RERUN)]
     NoRerun {
         /// The recording's file.
         file: PathBuf,

@@ -333,3 +333,45 @@ fn a_human_scene_file_is_pointed_to_the_human_command() {
         "{stderr}"
     );
 }
+
+/// Without the `rerun` feature, `--record` is refused before any work with the command that
+/// builds a binary that can record.
+#[cfg(not(feature = "rerun"))]
+#[test]
+fn record_without_rerun_names_the_build_that_can() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/benchmark/hl2002_stretch_9mm_9mmps_mat156.toml"
+    );
+    let out = dir.path().join("out");
+    let rrd = dir.path().join("rig.rrd");
+    let (ok, _, stderr) = musclebench(&[
+        "scene",
+        file,
+        "--out",
+        out.to_str().unwrap(),
+        "--record",
+        rrd.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("cargo build --release --locked -p musclebench --features rerun")
+            && stderr.contains("scripts/record.sh"),
+        "{stderr}"
+    );
+    assert!(!out.exists() && !rrd.exists(), "nothing is written");
+    for command in [
+        vec!["run", "force-length", "--smoke", "--record"],
+        vec!["human", "--scenes", "sled_2g5", "--record"],
+    ] {
+        let mut args = command.clone();
+        args.extend(["--out", out.to_str().unwrap()]);
+        let (ok, _, stderr) = musclebench(&args);
+        assert!(
+            !ok && stderr.contains("--features rerun"),
+            "{command:?}: {stderr}"
+        );
+        assert!(!out.exists(), "{command:?}: nothing is written");
+    }
+}
