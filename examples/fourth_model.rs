@@ -76,8 +76,8 @@ impl LinearHillParams {
     fn from_file(file: &ParameterFile) -> Result<Self, ParamError> {
         let mut t = file.model_table(NAME)?;
         let params = Self {
-            peak_isometric_force_n: t.number("peak_isometric_force_n", Bounds::Positive)?,
-            optimal_fibre_length_m: t.number("optimal_fibre_length_m", Bounds::Positive)?,
+            peak_isometric_force_n: t.number("peak_isometric_force_n", Bounds::FORCE_N)?,
+            optimal_fibre_length_m: t.number("optimal_fibre_length_m", Bounds::LENGTH_M)?,
             maximum_velocity_lo_per_s: t.number("maximum_velocity_lo_per_s", Bounds::Positive)?,
             force_length_half_width: t.number("force_length_half_width", Bounds::Positive)?,
             eccentric_force_max: t.number("eccentric_force_max", Bounds::Within(1.0, 10.0))?,

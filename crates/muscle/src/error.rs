@@ -282,6 +282,16 @@ pub enum RegistryError {
     },
 }
 
+/// A bound of an allowed range as messages show it: from 1e6 on in scientific notation
+/// (`1e6`, not `1000000`), otherwise as [`readable_number`] prints it.
+pub fn readable_bound(x: f64) -> String {
+    if x.abs() >= 1e6 {
+        format!("{x:e}")
+    } else {
+        readable_number(x)
+    }
+}
+
 /// `x` as Rust prints it, or in scientific notation where that would run to tens of digits
 /// (below 1e-9 or from 1e15 on): `0.00005`, `1e300`.
 pub fn readable_number(x: f64) -> String {

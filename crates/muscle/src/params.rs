@@ -139,6 +139,39 @@ pub enum Bounds {
     NonNegative,
     /// Finite and within `[min, max]`.
     Within(f64, f64),
+    /// Finite, `> 0` and at most `max`; `reason` says, for messages, why nothing larger is
+    /// physical.
+    PositiveAtMost {
+        /// The largest value allowed.
+        max: f64,
+        /// Why a larger value is meaningless.
+        reason: &'static str,
+    },
+}
+
+// Upper bounds of plausibility: generous (every committed parameter file, cat soleus or human,
+// is orders of magnitude inside), so that only absurd values (1e159 s, 1e300 N) are refused.
+impl Bounds {
+    /// A time constant of activation dynamics, s: muscles activate and deactivate within tens
+    /// of milliseconds, so a time constant above 10 s is no muscle's.
+    pub const TIME_CONSTANT_S: Bounds = Bounds::PositiveAtMost {
+        max: 10.0,
+        reason: "a time constant above 10 s is no muscle's: muscles activate within tens of \
+                 milliseconds",
+    };
+    /// A muscle or tendon force, N: the strongest human muscles develop a few thousand
+    /// newtons, so a force above 1e6 N is no muscle's.
+    pub const FORCE_N: Bounds = Bounds::PositiveAtMost {
+        max: 1e6,
+        reason: "a force above 1e6 N is no muscle's: the strongest develop a few thousand \
+                 newtons",
+    };
+    /// A fibre, tendon or path length, m: no muscle–tendon unit is longer than about 0.6 m, so
+    /// a length above 10 m is no muscle's.
+    pub const LENGTH_M: Bounds = Bounds::PositiveAtMost {
+        max: 10.0,
+        reason: "a length above 10 m is no muscle's",
+    };
 }
 
 impl Bounds {
@@ -150,6 +183,7 @@ impl Bounds {
                 Self::Positive => value > 0.0,
                 Self::NonNegative => value >= 0.0,
                 Self::Within(min, max) => (min..=max).contains(&value),
+                Self::PositiveAtMost { max, .. } => value > 0.0 && value <= max,
             }
     }
 
@@ -160,6 +194,9 @@ impl Bounds {
             Self::Positive => "(0, inf)".to_string(),
             Self::NonNegative => "[0, inf)".to_string(),
             Self::Within(min, max) => format!("[{min}, {max}]"),
+            Self::PositiveAtMost { max, reason } => {
+                format!("(0, {}] ({reason})", crate::error::readable_bound(max))
+            }
         }
     }
 }

@@ -230,7 +230,8 @@ fn unknown_field() {
 fn out_of_range_values() {
     assert_eq!(
         error_with("tendon_slack_length_m", "tendon_slack_length_m = -0.034"),
-        "test.toml: [ehtm] `tendon_slack_length_m` = -0.034 is outside (0, inf)"
+        "test.toml: [ehtm] `tendon_slack_length_m` = -0.034 is outside (0, 10] (a length above 10 m \
+         is no muscle's)"
     );
     assert_eq!(
         error_with(

@@ -253,7 +253,8 @@ fn out_of_range_values() {
     assert_eq!(
         result.unwrap_err(),
         format!(
-            "{}: [vexat] `optimal_fibre_length_m` = -0.0489606 is outside (0, inf)",
+            "{}: [vexat] `optimal_fibre_length_m` = -0.0489606 is outside (0, 10] (a length above \
+             10 m is no muscle's)",
             path.display()
         )
     );

@@ -307,7 +307,7 @@ fn parameter_errors() {
     assert!(!run.success);
     assert!(
         run.stderr
-            .contains("bad.toml: [mat156] `peak_isometric_force_n` = -1 is outside (0, inf)"),
+            .contains("bad.toml: [mat156] `peak_isometric_force_n` = -1 is outside (0, 1e6]"),
         "{}",
         run.stderr
     );

@@ -178,9 +178,9 @@ impl EhtmParams {
         let mut t = file.model_table("ehtm")?;
         let source = t.string("source")?.to_string();
         let maximum_isometric_force_along_tendon_n =
-            t.number("maximum_isometric_force_along_tendon_n", Bounds::Positive)?;
+            t.number("maximum_isometric_force_along_tendon_n", Bounds::FORCE_N)?;
         let optimal_fibre_length_along_tendon_m =
-            t.number("optimal_fibre_length_along_tendon_m", Bounds::Positive)?;
+            t.number("optimal_fibre_length_along_tendon_m", Bounds::LENGTH_M)?;
         let force_length_descending_width =
             t.number("force_length_descending_width", Bounds::Positive)?;
         let force_length_descending_exponent =
@@ -202,17 +202,17 @@ impl EhtmParams {
             "parallel_elastic_reference_force_normalized",
             Bounds::NonNegative,
         )?;
-        let tendon_slack_length_m = t.number("tendon_slack_length_m", Bounds::Positive)?;
+        let tendon_slack_length_m = t.number("tendon_slack_length_m", Bounds::LENGTH_M)?;
         let tendon_transition_strain = t.number("tendon_transition_strain", Bounds::Positive)?;
         let tendon_linear_strain_per_transition_force = t.number(
             "tendon_linear_strain_per_transition_force",
             Bounds::Positive,
         )?;
-        let tendon_transition_force_n = t.number("tendon_transition_force_n", Bounds::Positive)?;
+        let tendon_transition_force_n = t.number("tendon_transition_force_n", Bounds::FORCE_N)?;
         let serial_damping_factor = t.number("serial_damping_factor", Bounds::Positive)?;
         let serial_damping_minimum_ratio =
             t.number("serial_damping_minimum_ratio", Bounds::Within(0.0, 1.0))?;
-        let initial_path_length_m = t.number("initial_path_length_m", Bounds::Positive)?;
+        let initial_path_length_m = t.number("initial_path_length_m", Bounds::LENGTH_M)?;
         let reference_time_step_s =
             t.number("reference_time_step_s", Bounds::Within(1e-9, 1e-2))?;
         let law = t.string("activation_dynamics")?;
@@ -221,7 +221,7 @@ impl EhtmParams {
                 let mut a = t.table("activation")?;
                 let law = FirstOrderActivation {
                     minimum_activation: activation_floor(&mut a)?,
-                    time_constant_s: a.number("time_constant_s", Bounds::Positive)?,
+                    time_constant_s: a.number("time_constant_s", Bounds::TIME_CONSTANT_S)?,
                     deactivation_rate_ratio: a
                         .number("deactivation_rate_ratio", Bounds::Positive)?,
                 };

@@ -67,23 +67,23 @@ impl Mat156Params {
         let mut t = file.model_table("mat156")?;
         let source = t.string("source")?.to_string();
         let optimal_length_along_tendon_m =
-            t.number("optimal_length_along_tendon_m", Bounds::Positive)?;
-        let peak_isometric_force_n = t.number("peak_isometric_force_n", Bounds::Positive)?;
+            t.number("optimal_length_along_tendon_m", Bounds::LENGTH_M)?;
+        let peak_isometric_force_n = t.number("peak_isometric_force_n", Bounds::FORCE_N)?;
         let maximum_strain_rate_per_s = t.number("maximum_strain_rate_per_s", Bounds::Positive)?;
         let strain_rate_scale_factor = t.number("strain_rate_scale_factor", Bounds::Positive)?;
         let damping_n_s = t.number("damping_n_s", Bounds::NonNegative)?;
         let rigid_tendon_length_m = t.number("rigid_tendon_length_m", Bounds::NonNegative)?;
-        let initial_path_length_m = t.number("initial_path_length_m", Bounds::Positive)?;
+        let initial_path_length_m = t.number("initial_path_length_m", Bounds::LENGTH_M)?;
         let reference_time_step_s =
             t.number("reference_time_step_s", Bounds::Within(1e-9, 1e-2))?;
         let mut filter = t.table("activation_filter")?;
         let activation_filter = ActivationFilterParams {
             excitation_time_constant_s: filter
-                .number("excitation_time_constant_s", Bounds::Positive)?,
+                .number("excitation_time_constant_s", Bounds::TIME_CONSTANT_S)?,
             activation_rise_time_constant_s: filter
-                .number("activation_rise_time_constant_s", Bounds::Positive)?,
+                .number("activation_rise_time_constant_s", Bounds::TIME_CONSTANT_S)?,
             activation_fall_time_constant_s: filter
-                .number("activation_fall_time_constant_s", Bounds::Positive)?,
+                .number("activation_fall_time_constant_s", Bounds::TIME_CONSTANT_S)?,
         };
         filter.finish()?;
         if rigid_tendon_length_m >= initial_path_length_m {

@@ -193,19 +193,20 @@ impl VexatParams {
             file: file.path().to_path_buf(),
             source,
             curves,
-            initial_path_length_m: t.number("initial_path_length_m", Bounds::Positive)?,
+            initial_path_length_m: t.number("initial_path_length_m", Bounds::LENGTH_M)?,
             reference_time_step_s: t.number("reference_time_step_s", Bounds::Within(1e-9, 1e-2))?,
             default_excitation: t.number("default_excitation", unit)?,
             control_onset_time_s: t.number("control_onset_time_s", Bounds::Finite)?,
-            activation_time_constant_s: t.number("activation_time_constant_s", Bounds::Positive)?,
+            activation_time_constant_s: t
+                .number("activation_time_constant_s", Bounds::TIME_CONSTANT_S)?,
             deactivation_time_constant_s: t
-                .number("deactivation_time_constant_s", Bounds::Positive)?,
-            max_isometric_force_n: t.number("max_isometric_force_n", Bounds::Positive)?,
-            optimal_fibre_length_m: t.number("optimal_fibre_length_m", Bounds::Positive)?,
+                .number("deactivation_time_constant_s", Bounds::TIME_CONSTANT_S)?,
+            max_isometric_force_n: t.number("max_isometric_force_n", Bounds::FORCE_N)?,
+            optimal_fibre_length_m: t.number("optimal_fibre_length_m", Bounds::LENGTH_M)?,
             optimal_pennation_angle_deg: t
                 .number("optimal_pennation_angle_deg", Bounds::Within(0.0, 60.0))?,
             rigid_tendon: t.boolean("rigid_tendon")?,
-            tendon_slack_length_m: t.number("tendon_slack_length_m", Bounds::Positive)?,
+            tendon_slack_length_m: t.number("tendon_slack_length_m", Bounds::LENGTH_M)?,
             tendon_strain_at_isometric_force: t
                 .number("tendon_strain_at_isometric_force", Bounds::Positive)?,
             tendon_damping_s: t.number("tendon_damping_s", Bounds::NonNegative)?,
