@@ -48,6 +48,7 @@
 //! # }
 //! ```
 
+pub mod file_rules;
 pub mod generate;
 pub mod joint_set;
 pub mod model_file;

@@ -1,9 +1,12 @@
 //! The muscle-set file (`muscles.toml`): the 70 lines of action in link frames, with their
 //! architecture, written from and read back into [`MuscleSet`].
 
+use std::path::Path;
+
 use muscle::curves::{Beyond, interpolate};
 use serde::{Deserialize, Serialize};
 
+use crate::file_rules::{BrokenRule, ItemRules};
 use crate::sheet::{PointKind, Sheet};
 
 /// Why a muscle set could not be built or read.
@@ -27,6 +30,25 @@ pub enum MuscleSetError {
         /// The serializer's error.
         #[source]
         source: toml::ser::Error,
+    },
+    /// The file cannot be read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A value breaks a rule of the file (NaN, out of its physical range, a table whose
+    /// columns differ in length or whose coordinates decrease, a path of fewer than two
+    /// points).
+    #[error("{file}: {rule}")]
+    Rule {
+        /// The file (or a label for text).
+        file: String,
+        /// The rule broken.
+        rule: Box<BrokenRule>,
     },
     /// The TOML text does not describe a muscle set.
     #[error("{file}: not a muscle set: {}", one_line(source))]
@@ -68,6 +90,7 @@ pub const MUSCLE_SET_FORMAT: &str = "human_body muscle set 1";
 
 /// All muscles of the body, as written to `muscles.toml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MuscleSet {
     /// [`MUSCLE_SET_FORMAT`].
     pub format: String,
@@ -87,6 +110,7 @@ pub struct MuscleSet {
 
 /// A coordinate name of the sheet and the joint angle it is.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CoordinateMapping {
     /// The sheet's (gait2392) name, e.g. `knee_angle_r`.
     pub name: String,
@@ -98,6 +122,7 @@ pub struct CoordinateMapping {
 
 /// One muscle: architecture and path.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MuscleLine {
     /// Name with side suffix.
     pub name: String,
@@ -132,9 +157,95 @@ pub struct MuscleLine {
     pub points: Vec<MusclePoint>,
 }
 
+/// The largest maximum isometric force of a muscle line (N): the strongest human muscles
+/// develop a few thousand newtons, so 1e6 N is no muscle.
+pub const MAX_ISOMETRIC_FORCE_N: f64 = 1e6;
+
+/// The largest fibre, tendon or path length of a muscle line (m): no human muscle–tendon unit
+/// is longer than about 0.6 m, so 10 m is none.
+pub const MAX_MUSCLE_LENGTH_M: f64 = 10.0;
+
+/// The largest maximum contraction velocity (optimal fibre lengths per second): the fastest
+/// muscles reach about 30, so 100 is none.
+pub const MAX_CONTRACTION_VELOCITY_LO_PER_S: f64 = 100.0;
+
+impl MuscleLine {
+    /// Checks the numbers of the line: the force in (0, [`MAX_ISOMETRIC_FORCE_N`]], the fibre
+    /// and path lengths in (0, [`MAX_MUSCLE_LENGTH_M`]], the tendon slack length in [0,
+    /// [`MAX_MUSCLE_LENGTH_M`]], the pennation angle in [0, π/2), the maximum contraction
+    /// velocity in (0, [`MAX_CONTRACTION_VELOCITY_LO_PER_S`]], and every point.
+    fn check(&self) -> Result<(), BrokenRule> {
+        let rules = ItemRules::new(format!("muscle {}", self.name));
+        let force_why = "no muscle is that strong";
+        rules.positive_up_to(
+            "max_isometric_force_n",
+            self.max_isometric_force_n,
+            MAX_ISOMETRIC_FORCE_N,
+            " N",
+            force_why,
+        )?;
+        if let Some(unscaled) = self.max_isometric_force_unscaled_n {
+            rules.positive_up_to(
+                "max_isometric_force_unscaled_n",
+                unscaled,
+                MAX_ISOMETRIC_FORCE_N,
+                " N",
+                force_why,
+            )?;
+        }
+        let length_why = "no muscle is that long";
+        for (field, value) in [
+            ("optimal_fibre_length_m", self.optimal_fibre_length_m),
+            (
+                "reference_pose_path_length_m",
+                self.reference_pose_path_length_m,
+            ),
+        ] {
+            rules.positive_up_to(field, value, MAX_MUSCLE_LENGTH_M, " m", length_why)?;
+        }
+        rules.within(
+            "tendon_slack_length_m",
+            self.tendon_slack_length_m,
+            [0.0, MAX_MUSCLE_LENGTH_M],
+            " m",
+            length_why,
+        )?;
+        let pennation = self.pennation_angle_at_optimal_rad;
+        if !(pennation.is_finite() && (0.0..std::f64::consts::FRAC_PI_2).contains(&pennation)) {
+            return Err(rules.broken(
+                "pennation_angle_at_optimal_rad",
+                muscle::error::readable_number(pennation),
+                "must lie in [0, π/2) rad (a fibre at π/2 or more pulls across the line of action)",
+            ));
+        }
+        rules.positive_up_to(
+            "max_contraction_velocity_lo_per_s",
+            self.max_contraction_velocity_lo_per_s,
+            MAX_CONTRACTION_VELOCITY_LO_PER_S,
+            " optimal lengths per second",
+            "no muscle shortens that fast",
+        )?;
+        if self.points.len() < 2 {
+            return Err(rules.broken(
+                "point",
+                format!("{} tables", self.points.len()),
+                "a path needs at least 2 points",
+            ));
+        }
+        for (k, point) in self.points.iter().enumerate() {
+            point.check(&ItemRules::new(format!(
+                "muscle {}, point {}",
+                self.name,
+                k + 1
+            )))?;
+        }
+        Ok(())
+    }
+}
+
 /// A path point in its link frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields, tag = "kind", rename_all = "snake_case")]
 pub enum MusclePoint {
     /// Always on the path.
     Fixed {
@@ -210,6 +321,35 @@ impl MusclePoint {
         }
     }
 
+    /// Checks the point's numbers: positions within 10 m of the link's origin, the active
+    /// range in order, the tables well formed.
+    fn check(&self, rules: &ItemRules) -> Result<(), BrokenRule> {
+        match self {
+            MusclePoint::Fixed { position_m, .. } => rules.offset("position_m", position_m),
+            MusclePoint::Conditional {
+                position_m,
+                range_rad,
+                ..
+            } => {
+                rules.offset("position_m", position_m)?;
+                rules.angle_range("range_rad", *range_rad)
+            }
+            MusclePoint::Moving {
+                position_m,
+                x,
+                y,
+                z,
+                ..
+            } => {
+                rules.offset("position_m", position_m)?;
+                for (name, table) in [("x", x), ("y", y), ("z", z)] {
+                    table.check(rules, name)?;
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// The coordinate the point depends on, if any.
     pub fn coordinate(&self) -> Option<&str> {
         match self {
@@ -222,6 +362,7 @@ impl MusclePoint {
 
 /// One position component tabulated against a coordinate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PointTable {
     /// The source's spline type; linear interpolation of the knots is adequate (sheet README §4).
     pub source_spline: String,
@@ -232,6 +373,51 @@ pub struct PointTable {
 }
 
 impl PointTable {
+    /// Checks the table `name` (`x`, `y` or `z`) of a moving point: at least one row, columns
+    /// of the same length, coordinates finite, within a full turn and never decreasing,
+    /// positions within 10 m of the link's origin.
+    fn check(&self, rules: &ItemRules, name: &str) -> Result<(), BrokenRule> {
+        let (n, m) = (self.coordinate_rad.len(), self.position_m.len());
+        if n == 0 {
+            return Err(rules.broken(
+                &format!("{name}.coordinate_rad"),
+                "0 elements",
+                "a table needs at least one row",
+            ));
+        }
+        if m != n {
+            return Err(rules.broken(
+                &format!("{name}.position_m"),
+                format!("{m} elements"),
+                format!("must have as many as `{name}.coordinate_rad` ({n})"),
+            ));
+        }
+        for (i, &c) in self.coordinate_rad.iter().enumerate() {
+            rules.within(
+                &format!("{name}.coordinate_rad[{i}]"),
+                c,
+                [
+                    -crate::file_rules::MAX_ANGLE_RAD,
+                    crate::file_rules::MAX_ANGLE_RAD,
+                ],
+                " rad",
+                "a joint angle beyond a full turn is no joint",
+            )?;
+            if i > 0 && c < self.coordinate_rad[i - 1] {
+                return Err(rules.broken(
+                    &format!("{name}.coordinate_rad[{i}]"),
+                    muscle::error::readable_number(c),
+                    format!(
+                        "must not be below the coordinate before it, {} (coordinates never \
+                         decrease)",
+                        muscle::error::readable_number(self.coordinate_rad[i - 1])
+                    ),
+                ));
+            }
+        }
+        rules.offset(&format!("{name}.position_m"), &self.position_m)
+    }
+
     /// The component at `coordinate_rad`, interpolated linearly, constant beyond the ends
     /// ([`muscle::curves::interpolate`] with [`Beyond::Hold`]).
     pub fn evaluate(&self, coordinate_rad: f64) -> f64 {
@@ -365,7 +551,22 @@ impl MuscleSet {
         })
     }
 
+    /// Reads and checks the muscle-set file at `path` (see [`MuscleSet::from_toml_str`]).
+    pub fn load(path: &Path) -> Result<MuscleSet, MuscleSetError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| MuscleSetError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Self::from_toml_str(&text, &file)
+    }
+
     /// Parses muscle-set TOML; `file` names the source in error messages.
+    ///
+    /// Besides the layout it checks the numbers (see [`MuscleLine`] for the bounds): every one
+    /// finite and within a generous physical range, at least two points per path, ranges
+    /// `[lower, upper]` in order, and moving-point tables of at least one row whose columns
+    /// have the same length and whose coordinates never decrease.
     pub fn from_toml_str(text: &str, file: &str) -> Result<MuscleSet, MuscleSetError> {
         let set: MuscleSet = toml::from_str(text).map_err(|e| MuscleSetError::Toml {
             file: file.to_string(),
@@ -377,7 +578,29 @@ impl MuscleSet {
                 found: set.format,
             });
         }
+        set.check().map_err(|rule| MuscleSetError::Rule {
+            file: file.to_string(),
+            rule: Box::new(rule),
+        })?;
         Ok(set)
+    }
+
+    /// Checks the numbers of the set (see [`MuscleSet::from_toml_str`]).
+    fn check(&self) -> Result<(), BrokenRule> {
+        let top = ItemRules::new("top level");
+        // The heaviest and tallest people on record are below 650 kg and 2.8 m.
+        top.positive_up_to(
+            "body_mass_kg",
+            self.body_mass_kg,
+            1000.0,
+            " kg",
+            "no human body",
+        )?;
+        top.positive_up_to("stature_m", self.stature_m, 5.0, " m", "no human body")?;
+        for muscle in &self.muscles {
+            muscle.check()?;
+        }
+        Ok(())
     }
 
     /// The TOML text of the set (without the header comment).
