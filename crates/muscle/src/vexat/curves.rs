@@ -22,7 +22,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::curves::{BezierCurve, BezierSegment};
-use crate::error::ParamError;
+use crate::error::{ParamError, readable_number};
 use crate::params::{Bounds, TableReader, parse_toml, read_text};
 
 /// The animal whose sarcomere geometry and curves a VEXAT muscle uses (`aniType`, card field
@@ -133,8 +133,16 @@ impl VexatCurves {
     ///
     /// Checks every table and field: three finite abscissae and ordinates per segment,
     /// abscissae non-decreasing, each segment starting where the previous one ends and of
-    /// non-zero width, `domain` equal to the first and last abscissae, and the two titin
-    /// variants with as many segments. Unknown keys are rejected.
+    /// non-zero width, `domain` equal to the first and last abscissae, `end_values` equal to
+    /// the first and last ordinates, and the two titin variants with as many segments.
+    /// Unknown keys are rejected.
+    ///
+    /// It also checks the shapes `vexat.md` §3.4 gives the curves, on the control points (a
+    /// quadratic Bézier segment lies within the range of its control ordinates, and is
+    /// monotonic where they are): every ordinate non-negative (all are force or stiffness
+    /// multipliers, and muscles and tendons only pull); the force-velocity, ECM, titin and
+    /// tendon force-length ordinates never decreasing, with non-negative end slopes; the
+    /// compressive element's never increasing, with non-positive end slopes.
     pub fn parse(text: &str, path: impl Into<PathBuf>) -> Result<Self, ParamError> {
         let file = path.into();
         let root = parse_toml(text, &file)?;
@@ -149,14 +157,16 @@ impl VexatCurves {
             expected: "\"feline\" or \"human\"",
         })?;
         let source = top.string("source")?.to_string();
-        let active_force_length = read_curve(&mut top, "active_force_length")?;
-        let force_velocity = read_curve(&mut top, "force_velocity")?;
-        let ecm_force_length = read_curve(&mut top, "ecm_force_length")?;
+        let active_force_length = read_curve(&mut top, "active_force_length", Trend::Any)?;
+        let force_velocity = read_curve(&mut top, "force_velocity", Trend::NonDecreasing)?;
+        let ecm_force_length = read_curve(&mut top, "ecm_force_length", Trend::NonDecreasing)?;
         let proximal_titin = read_titin(&mut top, "proximal_titin")?;
         let distal_titin = read_titin(&mut top, "distal_titin")?;
-        let tendon_force_length = read_curve(&mut top, "tendon_force_length")?;
-        let tendon_stiffness = read_curve(&mut top, "tendon_stiffness")?;
-        let compressive_force_length = read_curve(&mut top, "compressive_force_length")?;
+        let tendon_force_length =
+            read_curve(&mut top, "tendon_force_length", Trend::NonDecreasing)?;
+        let tendon_stiffness = read_curve(&mut top, "tendon_stiffness", Trend::Any)?;
+        let compressive_force_length =
+            read_curve(&mut top, "compressive_force_length", Trend::NonIncreasing)?;
         top.finish()?;
         Ok(Self {
             file,
@@ -174,12 +184,85 @@ impl VexatCurves {
     }
 }
 
-/// A curve table with stored end slopes.
-fn read_curve(parent: &mut TableReader<'_>, field: &str) -> Result<BezierCurve, ParamError> {
+/// How a curve's ordinates may run along its abscissa (`vexat.md` §3.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Trend {
+    /// Rising and falling (the active force-length curve, the tendon stiffness).
+    Any,
+    /// Never falling: a force that grows with velocity (force-velocity) or stretch (ECM,
+    /// titin, tendon).
+    NonDecreasing,
+    /// Never rising: the compressive element, whose push grows as the CE shortens.
+    NonIncreasing,
+}
+
+/// A curve table with stored end slopes, whose ordinates follow `trend`.
+fn read_curve(
+    parent: &mut TableReader<'_>,
+    field: &str,
+    trend: Trend,
+) -> Result<BezierCurve, ParamError> {
     let mut table = parent.table(field)?;
     let curve = read_segments(&mut table, true)?;
     table.finish()?;
+    check_shape(&table, &curve, trend)?;
     Ok(curve)
+}
+
+/// The shape rules of `vexat.md` §3.4 on the control points of `curve`, read from `table`:
+/// ordinates non-negative and following `trend` (also across segments), end slopes of the
+/// trend's sign.
+fn check_shape(
+    table: &TableReader<'_>,
+    curve: &BezierCurve,
+    trend: Trend,
+) -> Result<(), ParamError> {
+    const Y: &str = "control_point_y";
+    let y: Vec<f64> = curve.segments().iter().flat_map(|s| s.y).collect();
+    if let Some(i) = y.iter().position(|&v| v < 0.0) {
+        return Err(table.out_of_range(
+            &format!("{Y}[{i}]"),
+            y[i],
+            "[0, inf) (every VEXAT curve is a force or stiffness multiplier, never negative: \
+             muscles and tendons only pull, vexat.md §3.4)",
+        ));
+    }
+    let (breaks, allowed, words) = match trend {
+        Trend::Any => return Ok(()),
+        Trend::NonDecreasing => (
+            (|a: f64, b: f64| b < a) as fn(f64, f64) -> bool,
+            "[{previous}, inf)",
+            "the curve never decreases: its force grows with velocity or stretch",
+        ),
+        Trend::NonIncreasing => (
+            (|a: f64, b: f64| b > a) as fn(f64, f64) -> bool,
+            "[0, {previous}]",
+            "the curve never increases: the compressive element pushes harder as the CE \
+             shortens",
+        ),
+    };
+    if let Some(i) = (1..y.len()).find(|&i| breaks(y[i - 1], y[i])) {
+        let range = allowed.replace("{previous}", &readable_number(y[i - 1]));
+        return Err(table.out_of_range(
+            &format!("{Y}[{i}]"),
+            y[i],
+            format!("{range}, the ordinate before it ({words}, vexat.md §3.4)"),
+        ));
+    }
+    for (i, &slope) in curve.end_slopes().iter().enumerate() {
+        let (ok, range) = match trend {
+            Trend::NonIncreasing => (slope <= 0.0, "(-inf, 0]"),
+            _ => (slope >= 0.0, "[0, inf)"),
+        };
+        if !ok {
+            return Err(table.out_of_range(
+                &format!("end_slopes[{i}]"),
+                slope,
+                format!("{range} (the extrapolation continues the curve's trend: {words})"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A titin table: `q0` and `q1` sub-tables without end slopes, with as many segments.
@@ -188,9 +271,11 @@ fn read_titin(parent: &mut TableReader<'_>, field: &str) -> Result<TitinCurvePai
     let mut q0_table = table.table("q0")?;
     let q0 = read_segments(&mut q0_table, false)?;
     q0_table.finish()?;
+    check_shape(&q0_table, &q0, Trend::NonDecreasing)?;
     let mut q1_table = table.table("q1")?;
     let q1 = read_segments(&mut q1_table, false)?;
     q1_table.finish()?;
+    check_shape(&q1_table, &q1, Trend::NonDecreasing)?;
     table.finish()?;
     let (n0, n1) = (q0.segments().len(), q1.segments().len());
     if n0 != n1 {
@@ -282,6 +367,25 @@ fn read_segments(
                 &format!("domain[{i}]"),
                 stated,
                 format!("{actual} (the {} control abscissa)", ["first", "last"][i]),
+            ));
+        }
+    }
+    // The curve is continuous at the domain's ends (vexat.md §3.2: the value there is yEnd on
+    // one side and the segment's on the other).
+    let (first, last) = (
+        curve.segments()[0].y[0],
+        curve.segments()[curve.segments().len() - 1].y[2],
+    );
+    for (i, (&stated, actual)) in end_values.iter().zip([first, last]).enumerate() {
+        if stated != actual {
+            return Err(table.out_of_range(
+                &format!("end_values[{i}]"),
+                stated,
+                format!(
+                    "{} (the {} control ordinate: the curve is continuous at the domain's ends)",
+                    readable_number(actual),
+                    ["first", "last"][i]
+                ),
             ));
         }
     }
