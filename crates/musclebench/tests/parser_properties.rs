@@ -490,3 +490,159 @@ fn edits_apply() {
     // Truncation backs off to a character boundary.
     assert_eq!(apply("é".as_bytes(), &Edit::Truncate(1)), b"");
 }
+
+const HUMAN_BODY_FILES: [&str; 2] = ["scenes/human/joints.toml", "scenes/human/muscles.toml"];
+
+/// Loads `path` as the human body's joint-range or muscle-set file (as `name` says); the
+/// message of the error if it is refused, and the set as TOML if it is accepted.
+fn load_human_body_file(name: &str, path: &Path) -> Result<String, String> {
+    if name.ends_with("joints.toml") {
+        let set = human_body::JointSet::load(path).map_err(|e| e.to_string())?;
+        Ok(set.to_toml_string().expect("a joint set writes"))
+    } else {
+        let set = human_body::MuscleSet::load(path).map_err(|e| e.to_string())?;
+        // What the scenes evaluate of a loaded set: every point at a few coordinates.
+        for point in set.muscles.iter().flat_map(|m| &m.points) {
+            for q in [-3.0, -1.0, 0.0, 0.5, 2.0] {
+                point.is_active(q);
+                assert!(point.position_at(q).iter().all(|x| x.is_finite()));
+            }
+        }
+        Ok(set.to_toml_string().expect("a muscle set writes"))
+    }
+}
+
+/// `toml` without its quoted strings (TOML writes NaN and infinities as bare `nan`, `inf`).
+fn outside_strings(toml: &str) -> String {
+    let (mut outside, mut in_string, mut escaped) = (String::new(), false, false);
+    for c in toml.chars() {
+        match (in_string, escaped, c) {
+            (true, true, _) => escaped = false,
+            (true, false, '\\') => escaped = true,
+            (_, _, '"') => in_string = !in_string,
+            (false, _, c) => outside.push(c),
+            (true, false, _) => {}
+        }
+    }
+    outside
+}
+
+/// The VEXAT curve files, the starting points of the curve-file mutations.
+const VEXAT_CURVE_FILES: [&str; 2] = [
+    "models/vexat/curves_feline.toml",
+    "models/vexat/curves_human.toml",
+];
+
+/// The committed parameter file with a VEXAT table of `animal` whose `curve_file` names
+/// `curves` (an absolute path): the HL2002 cat soleus or the human soleus.
+fn parameter_file_naming(animal: &str, curves: &Path) -> ParameterFile {
+    let (relative, old) = match animal {
+        "feline" => (
+            "models/catsoleus/hl2002.toml",
+            "curve_file = \"../vexat/curves_feline.toml\"",
+        ),
+        _ => (
+            "models/human/soleus.toml",
+            "curve_file = \"../vexat/curves_human.toml\"",
+        ),
+    };
+    let text = committed(relative);
+    assert!(text.contains(old), "{relative} names its curve file");
+    let text = text.replace(
+        old,
+        &format!("curve_file = {:?}", curves.display().to_string()),
+    );
+    ParameterFile::parse(&text, workspace().join(relative)).expect("the edited file parses")
+}
+
+/// Builds the VEXAT model from `file` and, if it builds, starts it and steps it for 10 ms at
+/// full activation while the path lengthens: a model error is fine, a panic is not. The
+/// message of the build error, if any.
+fn build_and_run_vexat(file: &ParameterFile) -> Result<(), String> {
+    let mut model = ModelId::VEXAT
+        .build(file, &ModelOptions::default())
+        .map_err(|e| e.to_string())?;
+    let length = muscle::vexat::VexatParams::from_file(file)
+        .map_err(|e| e.to_string())?
+        .initial_path_length_m;
+    let dt = model.reference_time_step_s();
+    let input = |step: u32| muscle::model::MuscleInput {
+        time_s: f64::from(step) * dt,
+        path_length_m: length * (1.0 + 0.01 * f64::from(step) * dt),
+        path_velocity_m_per_s: if step == 0 { 0.0 } else { 0.01 * length },
+        control: muscle::model::Control::Activation(1.0),
+    };
+    if model.initialize(&input(0)).is_ok() {
+        for step in 1..=200 {
+            if model.step(&input(step), dt).is_err() {
+                break;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The committed curve files, the starting points of the mutations, load and run.
+#[test]
+fn committed_curve_files_build_and_run() {
+    for (relative, animal) in VEXAT_CURVE_FILES.iter().zip(["feline", "human"]) {
+        let file = parameter_file_naming(animal, &workspace().join(relative));
+        build_and_run_vexat(&file).unwrap_or_else(|e| panic!("{relative}: {e}"));
+    }
+}
+
+/// The committed body files, the starting points of the mutations, load.
+#[test]
+fn committed_human_body_files_load() {
+    for relative in HUMAN_BODY_FILES {
+        load_human_body_file(relative, &workspace().join(relative))
+            .unwrap_or_else(|e| panic!("{relative}: {e}"));
+    }
+}
+
+proptest! {
+    #![proptest_config(config(300))]
+
+    /// Mutated joint-range and muscle-set files of the human body, written to a temporary
+    /// file and loaded (and, for the muscle set, every point evaluated).
+    #[test]
+    fn human_body_file_mutated(
+        base in prop::sample::select(HUMAN_BODY_FILES.to_vec()),
+        edits in edits(),
+    ) {
+        let name = Path::new(base).file_name().unwrap().to_str().unwrap();
+        let (_dir, path) = written(name, &mutate(&committed(base), &edits));
+        match load_human_body_file(name, &path) {
+            Err(message) => names_file(&message, &path)?,
+            // An accepted file holds no NaN or infinity.
+            Ok(toml) => prop_assert!(
+                !(outside_strings(&toml).contains("nan") || outside_strings(&toml).contains("inf")),
+                "{} accepted a non-finite number:\n{toml}",
+                path.display()
+            ),
+        }
+    }
+
+    /// Mutated VEXAT curve files, written to a temporary folder and named by the `curve_file`
+    /// of a committed parameter file of their animal; the model is built and run. An error
+    /// names the curve file, or the parameter file and its `curve_file` field.
+    #[test]
+    fn vexat_curve_file_mutated(
+        base in prop::sample::select(VEXAT_CURVE_FILES.to_vec()),
+        edits in edits(),
+    ) {
+        let animal = if base.ends_with("feline.toml") { "feline" } else { "human" };
+        let (_dir, curves) = written("curves.toml", &mutate(&committed(base), &edits));
+        let file = parameter_file_naming(animal, &curves);
+        if let Err(message) = build_and_run_vexat(&file) {
+            let names_curve_file = message.contains(&curves.display().to_string());
+            let names_field = message.contains(&file.path().display().to_string())
+                && message.contains("`curve_file`");
+            prop_assert!(
+                names_curve_file || names_field,
+                "the message names neither the curve file nor the parameter file's \
+                 `curve_file`: {message}"
+            );
+        }
+    }
+}
