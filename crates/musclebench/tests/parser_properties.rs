@@ -557,8 +557,8 @@ fn parameter_file_naming(animal: &str, curves: &Path) -> ParameterFile {
 
 /// Builds the VEXAT model from `file` and, if it builds, starts it and steps it for 10 ms at
 /// full activation while the path lengthens: a model error is fine, a panic is not. The
-/// message of the build error, if any.
-fn build_and_run_vexat(file: &ParameterFile) -> Result<(), String> {
+/// number of steps taken without a model error, or the message of the build error.
+fn build_and_run_vexat(file: &ParameterFile) -> Result<u32, String> {
     let mut model = ModelId::VEXAT
         .build(file, &ModelOptions::default())
         .map_err(|e| e.to_string())?;
@@ -572,22 +572,23 @@ fn build_and_run_vexat(file: &ParameterFile) -> Result<(), String> {
         path_velocity_m_per_s: if step == 0 { 0.0 } else { 0.01 * length },
         control: muscle::model::Control::Activation(1.0),
     };
-    if model.initialize(&input(0)).is_ok() {
-        for step in 1..=200 {
-            if model.step(&input(step), dt).is_err() {
-                break;
-            }
-        }
+    if model.initialize(&input(0)).is_err() {
+        return Ok(0);
     }
-    Ok(())
+    let steps = (1..=200)
+        .take_while(|&step| model.step(&input(step), dt).is_ok())
+        .count();
+    Ok(u32::try_from(steps).unwrap_or(u32::MAX))
 }
 
-/// The committed curve files, the starting points of the mutations, load and run.
+/// The committed curve files, the starting points of the mutations, load and run all 200
+/// steps.
 #[test]
 fn committed_curve_files_build_and_run() {
     for (relative, animal) in VEXAT_CURVE_FILES.iter().zip(["feline", "human"]) {
         let file = parameter_file_naming(animal, &workspace().join(relative));
-        build_and_run_vexat(&file).unwrap_or_else(|e| panic!("{relative}: {e}"));
+        let steps = build_and_run_vexat(&file).unwrap_or_else(|e| panic!("{relative}: {e}"));
+        assert_eq!(steps, 200, "{relative}");
     }
 }
 
