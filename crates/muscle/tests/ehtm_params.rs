@@ -227,6 +227,20 @@ fn unknown_field() {
 }
 
 #[test]
+fn a_parallel_elastic_element_starting_beyond_its_reference_length_is_refused() {
+    assert_eq!(
+        error_with(
+            "parallel_elastic_rest_length_normalized",
+            "parallel_elastic_rest_length_normalized = 1.6"
+        ),
+        "test.toml: [ehtm] `parallel_elastic_rest_length_normalized` = 1.6 is outside (0, \
+         1.5852982), below 1 + force_length_descending_width (the parallel elastic force must \
+         start below the length where it reaches parallel_elastic_reference_force_normalized, \
+         ehtm_mat156.md §B.2)"
+    );
+}
+
+#[test]
 fn out_of_range_values() {
     assert_eq!(
         error_with("tendon_slack_length_m", "tendon_slack_length_m = -0.034"),

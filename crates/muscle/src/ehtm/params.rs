@@ -197,6 +197,21 @@ impl EhtmParams {
             above(&mut t, "eccentric_asymptotic_force_ratio", 1.0)?;
         let parallel_elastic_rest_length_normalized =
             t.number("parallel_elastic_rest_length_normalized", Bounds::Positive)?;
+        // K_PEE = F_PEE·F_max/(l_CE,opt·(ΔW_des + 1 − L_PEE,0))^ν_PEE makes the parallel
+        // elastic force F_PEE·F_max at l = l_CE,opt·(1 + ΔW_des) (§B.2): the element must start
+        // below that length, or K_PEE is infinite or NaN and the passive curve meaningless.
+        let pee_reference_length = 1.0 + force_length_descending_width;
+        if parallel_elastic_rest_length_normalized >= pee_reference_length {
+            return Err(t.out_of_range(
+                "parallel_elastic_rest_length_normalized",
+                parallel_elastic_rest_length_normalized,
+                format!(
+                    "(0, {pee_reference_length}), below 1 + force_length_descending_width (the \
+                     parallel elastic force must start below the length where it reaches \
+                     parallel_elastic_reference_force_normalized, ehtm_mat156.md §B.2)"
+                ),
+            ));
+        }
         let parallel_elastic_exponent = t.number("parallel_elastic_exponent", Bounds::Positive)?;
         let parallel_elastic_reference_force_normalized = t.number(
             "parallel_elastic_reference_force_normalized",
