@@ -9,8 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-results}
 shift || true
-# Without the `rerun` feature: the benchmark does not need it, and the build is much shorter.
-cargo build --release --locked -p musclebench --no-default-features
+# Without the (opt-in) `rerun` feature: the benchmark does not need it, and the build is much
+# shorter; scripts/record.sh builds the binary that records.
+cargo build --release --locked -p musclebench
 bin=target/release/musclebench
 start=$(date +%s.%N)
 "$bin" run all --out "$out" "$@"
