@@ -142,9 +142,9 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
             ));
         }
     }
-    let scene_files = scene_files(&options.scenes, &root)?;
+    let scenes = scene_files(&options.scenes, &root)?;
     let mut plan = Vec::new();
-    for scene in &scene_files {
+    for scene in &scenes.files {
         for &model in &options.models {
             for &control in &options.controls {
                 plan.push(PlannedRun {
@@ -159,7 +159,7 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
         }
     }
     let mut inputs = vec![root.join("scenes/human")];
-    inputs.extend(scene_files.iter().cloned());
+    inputs.extend(scenes.files.iter().cloned());
     let output = OutputDir::prepare(&options.out, "human", &inputs)?;
     let out = output.staging();
     let (threads, warning) = crate::options::worker_threads(options.threads, plan.len(), "runs");
@@ -226,7 +226,7 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
     }
     write_file(
         &out.join("report.md"),
-        &report(&results, &failed, &options.settings),
+        &report(&results, &failed, &options.settings, &scenes.pulse_onsets),
     )?;
     let files = output.commit(&failed.iter().map(FailedRun::line).collect::<Vec<_>>())?;
     Ok(HumanReport {
@@ -239,8 +239,9 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
 
 /// The scene files of `scenes` (names of [`HUMAN_SCENES`] or paths ending in `.toml`), each
 /// parsed, so that a file that is not a scene stops the batch before any run starts.
-fn scene_files(scenes: &[String], root: &Path) -> Result<Vec<PathBuf>, HumanError> {
+fn scene_files(scenes: &[String], root: &Path) -> Result<SceneFiles, HumanError> {
     let mut files: Vec<PathBuf> = Vec::new();
+    let mut pulse_onsets = Vec::new();
     for scene in scenes {
         let file = if HUMAN_SCENES.contains(&scene.as_str()) {
             root.join("scenes/human").join(format!("{scene}.toml"))
@@ -249,7 +250,11 @@ fn scene_files(scenes: &[String], root: &Path) -> Result<Vec<PathBuf>, HumanErro
         } else {
             return Err(HumanError::UnknownScene(scene.clone()));
         };
-        let name = human_scene::HumanSceneFile::load(&file)?.name();
+        let scene = human_scene::HumanSceneFile::load(&file)?;
+        let name = scene.name();
+        if let human_scene::scene_file::SceneEvent::Sled(sled) = &scene.event {
+            pulse_onsets.push((name.clone(), sled.onset_s));
+        }
         if let Some(first) = files.iter().find(|f| f.file_stem() == file.file_stem()) {
             return Err(HumanError::SameSceneName {
                 name,
@@ -259,7 +264,16 @@ fn scene_files(scenes: &[String], root: &Path) -> Result<Vec<PathBuf>, HumanErro
         }
         files.push(file);
     }
-    Ok(files)
+    Ok(SceneFiles {
+        files,
+        pulse_onsets,
+    })
+}
+
+/// The scene files of a batch, and the sled pulses' onsets by scene name, s.
+struct SceneFiles {
+    files: Vec<PathBuf>,
+    pulse_onsets: Vec<(String, f64)>,
 }
 
 #[cfg(feature = "rerun")]
@@ -617,16 +631,263 @@ fn sled_of(r: Option<&RunResult>) -> Option<&SledMetrics> {
     }
 }
 
+/// `v` to `digits` decimals, without the sign of a value that rounds to zero (`-0.000` is
+/// `0.000`); `–` when not finite.
 fn fmt(v: f64, digits: usize) -> String {
-    if v.is_finite() {
-        format!("{v:.digits$}")
-    } else {
-        "–".to_string()
+    if !v.is_finite() {
+        return "–".to_string();
+    }
+    let text = format!("{v:.digits$}");
+    match text.strip_prefix('-') {
+        Some(unsigned) if unsigned.chars().all(|c| c == '0' || c == '.') => unsigned.to_string(),
+        _ => text,
     }
 }
 
 fn fmt_option(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".to_string(), |v| fmt(v, digits))
+}
+
+/// The first neck-muscle reflex onset of a sled run, ms after its pulse onset.
+fn reflex_after_pulse_ms(r: &RunResult, pulse_onsets: &[(String, f64)]) -> Option<f64> {
+    let onset = pulse_onsets.iter().find(|(s, _)| *s == r.scene)?.1;
+    Some(1000.0 * (r.neck_reflex_onset_s? - onset))
+}
+
+/// The published references of the summary: (what, mean, standard deviation), m/s.
+const FALL_IMPACT_REFERENCES: [(&str, f64, f64); 3] = [
+    ("pelvis", 2.14, 0.63),
+    ("head", 2.91, 0.86),
+    ("hand", 2.87, 1.60),
+];
+
+/// The report's opening summary: each published reference with its criterion and a verdict
+/// per model, the volunteer findings counted, the failed runs, and in words where the model
+/// falls short.
+fn summary_section(
+    results: &[RunResult],
+    failed: &[FailedRun],
+    pulse_onsets: &[(String, f64)],
+) -> String {
+    let mut md = String::from("## Summary\n\n");
+    let mut short: Vec<String> = Vec::new();
+    let (scenes, models) = scenes_and_models(results);
+    if !failed.is_empty() {
+        let _ = writeln!(
+            md,
+            "**{} of {} runs failed** (listed under \"Failed runs\"); the verdicts below use \
+             the others.\n",
+            failed.len(),
+            failed.len() + results.len()
+        );
+    }
+    // Sled excursions against the recalled volunteer range.
+    let recalled = [("sled_2g5", 0.15, 0.20), ("sled_5g", 0.25, 0.30)];
+    let mut rows = String::new();
+    for (scene, low, high) in recalled {
+        for &model in &models {
+            let Some(m) = sled_of(find(results, scene, model, ControlMode::Relaxed)) else {
+                continue;
+            };
+            let x = m.head_excursion_m.value;
+            let verdict = if x < low {
+                short.push(format!(
+                    "{}: the relaxed head travels {} m at {scene}, {} m short of the recalled \
+                     {low}–{high} m",
+                    model.name().to_uppercase(),
+                    fmt(x, 3),
+                    fmt(low - x, 3)
+                ));
+                format!("below the range by {} m", fmt(low - x, 3))
+            } else if x > high {
+                short.push(format!(
+                    "{}: the relaxed head travels {} m at {scene}, {} m beyond the recalled \
+                     {low}–{high} m",
+                    model.name().to_uppercase(),
+                    fmt(x, 3),
+                    fmt(x - high, 3)
+                ));
+                format!("above the range by {} m", fmt(x - high, 3))
+            } else {
+                "within the range".to_string()
+            };
+            let _ = writeln!(
+                rows,
+                "| {scene} | {} | {} m | {low}–{high} m | {verdict} |",
+                model.name().to_uppercase(),
+                fmt(x, 3)
+            );
+        }
+    }
+    if !rows.is_empty() {
+        let _ = writeln!(
+            md,
+            "**Sled: relaxed head excursion** against the volunteers' excursions the sheet \
+             recalls from Beeman et al. 2012 (order of magnitude only: its tables were not \
+             available). Criterion: the peak forward excursion of the head centre of mass \
+             relative to the sled lies in the recalled range.\n\n\
+             | scene | model | head excursion | recalled range | verdict |\n|---|---|---|---|---|\n{rows}"
+        );
+    }
+    // Fall impact velocities against Choi et al. 2015.
+    let falls: Vec<&&str> = scenes.iter().filter(|s| !is_sled(results, s)).collect();
+    let mut rows = String::new();
+    for scene in &falls {
+        for &model in &models {
+            let runs: Vec<&FallMetrics> = results
+                .iter()
+                .filter(|r| r.scene == ***scene && r.model == model)
+                .filter_map(|r| match &r.metrics {
+                    Metrics::Fall(m) => Some(m),
+                    Metrics::Sled(_) => None,
+                })
+                .collect();
+            if runs.is_empty() {
+                continue;
+            }
+            for (what, mean, sd) in FALL_IMPACT_REFERENCES {
+                let speeds: Vec<f64> = runs
+                    .iter()
+                    .filter_map(|m| match what {
+                        "pelvis" => m.pelvis_impact_velocity_m_per_s,
+                        "head" => m.head_impact_velocity_m_per_s,
+                        _ => m.hand_impact_velocity_m_per_s,
+                    })
+                    .map(f64::abs)
+                    .collect();
+                if speeds.is_empty() {
+                    continue;
+                }
+                let lo = speeds.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = speeds.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let outside = speeds.iter().filter(|v| (*v - mean).abs() > sd).count();
+                let verdict = if outside == 0 {
+                    "all within one SD".to_string()
+                } else {
+                    let (below, above) = (
+                        speeds.iter().filter(|v| **v < mean - sd).count(),
+                        speeds.iter().filter(|v| **v > mean + sd).count(),
+                    );
+                    short.push(format!(
+                        "{}: {what} impacts at {scene} of {}–{} m/s, {outside} of {} outside \
+                         {mean} ± {sd} m/s ({below} slower, {above} faster)",
+                        model.name().to_uppercase(),
+                        fmt(lo, 2),
+                        fmt(hi, 2),
+                        speeds.len()
+                    ));
+                    format!(
+                        "{outside} of {} outside ({below} slower, {above} faster)",
+                        speeds.len()
+                    )
+                };
+                let _ = writeln!(
+                    rows,
+                    "| {scene} | {} | {what} | {}–{} m/s ({} run{}) | {mean} ± {sd} m/s | {verdict} |",
+                    model.name().to_uppercase(),
+                    fmt(lo, 2),
+                    fmt(hi, 2),
+                    speeds.len(),
+                    if speeds.len() == 1 { "" } else { "s" }
+                );
+            }
+        }
+    }
+    if !rows.is_empty() {
+        let _ = writeln!(
+            md,
+            "**Falls: vertical impact velocities** against Choi et al. 2015 (25 real falls of \
+             older adults, mean ± SD). Criterion: each run's speed at first floor contact lies \
+             within one standard deviation of the mean; the range is over the control modes \
+             (a run in which that part never touches the floor has none).\n\n\
+             | scene | model | part | this model | published | verdict |\n|---|---|---|---|---|---|\n{rows}"
+        );
+    }
+    // Reflex timing, from the pulse onset.
+    let mut rows = String::new();
+    for r in results
+        .iter()
+        .filter(|r| r.control == ControlMode::Reflex && is_sled(results, &r.scene))
+    {
+        let (value, verdict) = match reflex_after_pulse_ms(r, pulse_onsets) {
+            Some(ms) if (100.0..=130.0).contains(&ms) => (format!("{ms:.0} ms"), "within".into()),
+            Some(ms) => {
+                short.push(format!(
+                    "{}: the first neck reflex at {} comes {ms:.0} ms after the pulse onset, \
+                     outside the volunteers' 100–130 ms",
+                    r.model.name().to_uppercase(),
+                    r.scene
+                ));
+                (format!("{ms:.0} ms"), "outside".to_string())
+            }
+            None => ("none".to_string(), "no reflex".to_string()),
+        };
+        let _ = writeln!(
+            rows,
+            "| {} | {} | {value} | 100–130 ms | {verdict} |",
+            r.scene,
+            r.model.name().to_uppercase()
+        );
+    }
+    if !rows.is_empty() {
+        let _ = writeln!(
+            md,
+            "**Sled: first neck-muscle reflex** (reflex mode) against the volunteers' onsets \
+             (the sheet's §8.6: about 100–130 ms after sled onset). Criterion: the first \
+             reflex onset of any neck muscle, counted from the pulse onset, lies in \
+             100–130 ms.\n\n| scene | model | onset after the pulse | published | verdict |\n|---|---|---|---|---|\n{rows}"
+        );
+    }
+    // The volunteer findings, counted.
+    let mut rows = String::new();
+    for &model in &models {
+        let findings = sled_findings(results, model, pulse_onsets);
+        let checked: Vec<&Finding> = findings.iter().filter(|f| f.holds.is_some()).collect();
+        if checked.is_empty() {
+            continue;
+        }
+        let not: Vec<&str> = checked
+            .iter()
+            .filter(|f| f.holds == Some(false))
+            .map(|f| f.statement.as_str())
+            .collect();
+        for statement in &not {
+            short.push(format!(
+                "{}: {statement} does not hold",
+                model.name().to_uppercase()
+            ));
+        }
+        let _ = writeln!(
+            rows,
+            "| {} | {} of {} | {} |",
+            model.name().to_uppercase(),
+            checked.len() - not.len(),
+            checked.len(),
+            if not.is_empty() {
+                "–".to_string()
+            } else {
+                not.join("; ")
+            }
+        );
+    }
+    if !rows.is_empty() {
+        let _ = writeln!(
+            md,
+            "**Volunteer findings** of the sheet's §8 (detailed under \"Volunteer findings\"). \
+             Criterion: each finding's statement holds on this model's runs.\n\n\
+             | model | hold | do not hold |\n|---|---|---|\n{rows}"
+        );
+    }
+    if short.is_empty() {
+        md.push_str("**Where the model falls short:** nowhere against these references.\n\n");
+    } else {
+        md.push_str("**Where the model falls short:**\n\n");
+        for line in &short {
+            let _ = writeln!(md, "- {line}");
+        }
+        md.push('\n');
+    }
+    md
 }
 
 /// One volunteer finding checked on the runs: the statement, whether it holds, and the numbers.
@@ -637,7 +898,11 @@ struct Finding {
 }
 
 /// The volunteer findings of the sheet's §8 on one model's sled runs.
-fn sled_findings(results: &[RunResult], model: ModelId) -> Vec<Finding> {
+fn sled_findings(
+    results: &[RunResult],
+    model: ModelId,
+    pulse_onsets: &[(String, f64)],
+) -> Vec<Finding> {
     let get = |scene: &str, control: ControlMode| sled_of(find(results, scene, model, control));
     let mut findings = Vec::new();
     type Pick = fn(&SledMetrics) -> f64;
@@ -740,9 +1005,9 @@ fn sled_findings(results: &[RunResult], model: ModelId) -> Vec<Finding> {
             statement: "§8.6 first neck-muscle reflex about 100–130 ms after sled onset (reported)"
                 .into(),
             holds: None,
-            numbers: match (r.neck_reflex_onset_s, sled_of(Some(r))) {
-                (Some(t), Some(_)) => format!("{:.0} ms after onset (5 g)", 1000.0 * (t - 0.02)),
-                _ => "no reflex onset".into(),
+            numbers: match reflex_after_pulse_ms(r, pulse_onsets) {
+                Some(ms) => format!("{ms:.0} ms after onset (5 g)"),
+                None => "no reflex onset".into(),
             },
         });
     }
@@ -750,9 +1015,18 @@ fn sled_findings(results: &[RunResult], model: ModelId) -> Vec<Finding> {
 }
 
 /// `report.md`.
-pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSettings) -> String {
+///
+/// `pulse_onsets` are the sled scenes' pulse onsets by scene name (s): reflex onsets are
+/// counted from them.
+pub fn report(
+    results: &[RunResult],
+    failed: &[FailedRun],
+    settings: &ControlSettings,
+    pulse_onsets: &[(String, f64)],
+) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Human-body scenes\n");
+    md.push_str(&summary_section(results, failed, pulse_onsets));
     let _ = writeln!(
         md,
         "Every scene for every model and control mode ({} runs). Control levels: relaxed \
@@ -798,7 +1072,7 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
             let _ = writeln!(md, "![head excursion]({scene}_head_excursion.png)\n");
             let _ = writeln!(
                 md,
-                "| model | control | head CoM (m) | T1 (m) | pelvis (m) | head pitch (deg) | upper-neck force (N) at (s) | upper-neck moment (N·m) at (s) | reflex onset (s) | worst joint overshoot (rad) |\n|---|---|---|---|---|---|---|---|---|---|"
+                "| model | control | head CoM (m) | T1 (m) | pelvis (m) | head pitch (deg) | upper-neck force (N) at (s) | upper-neck moment (N·m) at (s) | first neck reflex after the pulse onset (ms) | worst joint overshoot (rad) |\n|---|---|---|---|---|---|---|---|---|---|"
             );
         } else {
             let _ = writeln!(
@@ -827,7 +1101,7 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
                         fmt(m.neck_force_n.time_s, 3),
                         fmt(m.neck_moment_n_m.value, 1),
                         fmt(m.neck_moment_n_m.time_s, 3),
-                        fmt_option(r.neck_reflex_onset_s, 3),
+                        fmt_option(reflex_after_pulse_ms(r, pulse_onsets), 0),
                         overshoot
                     );
                 }
@@ -878,7 +1152,7 @@ pub fn report(results: &[RunResult], failed: &[FailedRun], settings: &ControlSet
     if scenes.iter().any(|s| is_sled(results, s)) {
         let _ = writeln!(md, "## Volunteer findings (human_body README §8)\n");
         for &model in &models {
-            let findings = sled_findings(results, model);
+            let findings = sled_findings(results, model, pulse_onsets);
             if findings.is_empty() {
                 continue;
             }

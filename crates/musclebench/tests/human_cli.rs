@@ -53,6 +53,42 @@ fn one_sled_and_one_fall_write_summary_report_plots_and_csvs() {
     assert!(summary["control_settings"]["relaxed_excitation"].as_f64() == Some(0.02));
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(report.contains("## sled_2g5") && report.contains("## fall_sideways"));
+    // The summary comes first, with the verdict the numbers give against the stated criterion.
+    let summary_at = report.find("## Summary").expect("a summary");
+    assert!(summary_at < report.find("## sled_2g5").unwrap());
+    let x = sled["head_excursion_m"].as_f64().unwrap();
+    let verdict = if x < 0.15 {
+        format!("below the range by {:.3} m", 0.15 - x)
+    } else if x > 0.2 {
+        format!("above the range by {:.3} m", x - 0.2)
+    } else {
+        "within the range".to_string()
+    };
+    let row = format!("| sled_2g5 | MAT156 | {x:.3} m | 0.15–0.2 m | {verdict} |");
+    assert!(report.contains(&row), "{row}\n{report}");
+    let pelvis = fall["pelvis_impact_velocity_m_per_s"].as_f64();
+    if let Some(v) = pelvis {
+        let speed = v.abs();
+        let verdict = if speed < 2.14 - 0.63 {
+            "1 of 1 outside (1 slower, 0 faster)"
+        } else if speed > 2.14 + 0.63 {
+            "1 of 1 outside (0 slower, 1 faster)"
+        } else {
+            "all within one SD"
+        };
+        let row = format!(
+            "| fall_sideways | MAT156 | pelvis | {speed:.2}–{speed:.2} m/s (1 run) | 2.14 ± 0.63 m/s | {verdict} |"
+        );
+        assert!(report.contains(&row), "{row}\n{report}");
+    }
+    assert!(
+        report.contains("**Where the model falls short:**"),
+        "{report}"
+    );
+    assert!(
+        !report.contains("-0.000") && !report.contains("| -0 |"),
+        "{report}"
+    );
     assert!(report.contains("Choi et al. 2015"));
     for file in [
         "sled_2g5_head_excursion.png",
