@@ -104,7 +104,7 @@ pub fn run_benchmark_observed(
     let mut skipped = Vec::new();
     let mut failed = Vec::new();
     let mut summary = serde_json::Map::new();
-    let mut report = report_header(options);
+    let mut report = String::new();
     let mut outcomes = outcomes.into_iter();
     let mut plan = plan.into_iter().peekable();
     for (e, experiment) in experiments.iter().enumerate() {
@@ -181,6 +181,11 @@ pub fn run_benchmark_observed(
         })?;
     write_file(&summary_file, &text)?;
     let report_file = options.out_dir.join("report.md");
+    let report = format!(
+        "{}{}{report}",
+        report_header(options),
+        summary_section(&report, &failed)
+    );
     write_file(&report_file, &report)?;
     files.push(summary_file);
     files.push(report_file);
@@ -190,6 +195,114 @@ pub fn run_benchmark_observed(
         skipped,
         failed,
     })
+}
+
+/// The rows of the claim tables of a report (those under a `###` heading that names claims):
+/// (section, claim, what we get, verdict), in order; the section is the `##` heading above.
+fn claim_rows(markdown: &str) -> Vec<(String, String, String, String)> {
+    let mut rows = Vec::new();
+    // `in_claims`: under a claims heading; `in_table`: inside its table (which the first
+    // line that is not a table row ends).
+    let (mut section, mut in_claims, mut in_table) = (String::new(), false, false);
+    for line in markdown.lines() {
+        if in_table && !line.starts_with('|') {
+            (in_claims, in_table) = (false, false);
+        }
+        if let Some(heading) = line.strip_prefix("## ") {
+            section = heading.trim().to_string();
+            in_claims = false;
+        } else if let Some(heading) = line.strip_prefix("### ") {
+            in_claims = heading.to_lowercase().contains("claims");
+        } else if in_claims && line.starts_with('|') {
+            in_table = true;
+            if line.starts_with("|---") {
+                continue;
+            }
+            let cells: Vec<&str> = line.trim().trim_matches('|').split(" | ").collect();
+            if cells.len() < 3 {
+                continue;
+            }
+            let verdict = cells[cells.len() - 1].trim().to_string();
+            let claim = cells[0].trim().to_string();
+            // The header row of each table.
+            if verdict == "verdict" {
+                continue;
+            }
+            let ours = cells[1..cells.len() - 1].join(" | ").trim().to_string();
+            rows.push((section.clone(), claim, ours, verdict));
+        }
+    }
+    rows
+}
+
+/// The verdict of a claim row: `Some(true)` holds, `Some(false)` does not, `None` not
+/// evaluated.
+fn verdict_of(text: &str) -> Option<bool> {
+    let text = text.trim_matches('*').to_lowercase();
+    if text.starts_with("does not hold") {
+        Some(false)
+    } else if text.starts_with("holds") {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+/// The report's opening summary: per experiment, how many of the paper's claims hold, do not
+/// hold or were not evaluated (read from the sections' own claim tables, so it cannot
+/// disagree with them), then each claim that does not hold with what we get, and the failed
+/// trials.
+fn summary_section(sections: &str, failed: &[FailedTrial]) -> String {
+    let rows = claim_rows(sections);
+    let mut text = String::from("## Summary\n\n");
+    if !failed.is_empty() {
+        text.push_str(&format!(
+            "**{} trials failed**: their experiments are not evaluated (see their sections).\n\n",
+            failed.len()
+        ));
+    }
+    if rows.is_empty() {
+        text.push_str("No claim of the paper was checked in this run.\n\n");
+        return text;
+    }
+    text.push_str(
+        "The paper's qualitative claims, checked on these runs; each section's claim table \
+         gives the claim with its criterion and the numbers.\n\n\
+         | experiment | hold | do not hold | not evaluated |\n|---|---|---|---|\n",
+    );
+    let mut sections: Vec<&str> = Vec::new();
+    for (section, ..) in &rows {
+        if !sections.contains(&section.as_str()) {
+            sections.push(section);
+        }
+    }
+    for section in &sections {
+        let count = |v: Option<bool>| {
+            rows.iter()
+                .filter(|r| r.0 == *section && verdict_of(&r.3) == v)
+                .count()
+        };
+        text.push_str(&format!(
+            "| {section} | {} | {} | {} |\n",
+            count(Some(true)),
+            count(Some(false)),
+            count(None)
+        ));
+    }
+    let failing: Vec<_> = rows
+        .iter()
+        .filter(|r| verdict_of(&r.3) == Some(false))
+        .collect();
+    if failing.is_empty() {
+        text.push_str("\nEvery claim evaluated holds.\n\n");
+    } else {
+        text.push_str("\nThe claims that do not hold:\n\n");
+        for (section, claim, ours, _) in failing {
+            text.push_str(&format!("- {section}: {claim}. We get: {ours}.\n"));
+        }
+        text.push('\n');
+    }
+    text
 }
 
 /// The report's section of an experiment some of whose trials failed: not evaluated, and why.
@@ -320,4 +433,51 @@ pub fn write_file(file: &Path, text: &str) -> Result<(), BenchmarkError> {
         std::fs::create_dir_all(dir).map_err(error)?;
     }
     std::fs::write(file, text).map_err(error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SECTIONS: &str = "## Force-length (§1)\n\ntext\n\n### The paper's qualitative claims\n\n\
+        | claim | ours | verdict |\n|---|---|---|\n\
+        | A holds (criterion: x < 1) | x = 0.5 | holds |\n\
+        | B is low | y = 3 | **does not hold** |\n\
+        | C | — | not evaluated (no data) |\n\n\
+        | other | table | holds |\n\n\
+        ## Impedance\n\n### Qualitative claims\n\n| paper says | we get | verdict |\n|---|---|---|\n\
+        | D: a \\| b | 1 | 2 | does not hold |\n";
+
+    #[test]
+    fn claim_rows_are_read_from_the_claim_tables_only() {
+        let rows = claim_rows(SECTIONS);
+        let verdicts: Vec<(&str, Option<bool>)> = rows
+            .iter()
+            .map(|r| (r.1.as_str(), verdict_of(&r.3)))
+            .collect();
+        assert_eq!(
+            verdicts,
+            [
+                ("A holds (criterion: x < 1)", Some(true)),
+                ("B is low", Some(false)),
+                ("C", None),
+                ("D: a \\| b", Some(false)),
+            ]
+        );
+        // An escaped pipe stays in its cell; a cell of `ours` with a pipe is kept whole.
+        assert_eq!(rows[3].2, "1 | 2");
+        assert_eq!(rows[0].0, "Force-length (§1)");
+        assert_eq!(rows[3].0, "Impedance");
+    }
+
+    #[test]
+    fn the_summary_counts_and_lists_what_does_not_hold() {
+        let text = summary_section(SECTIONS, &[]);
+        assert!(text.contains("| Force-length (§1) | 1 | 1 | 1 |"), "{text}");
+        assert!(text.contains("| Impedance | 0 | 1 | 0 |"), "{text}");
+        assert!(
+            text.contains("- Force-length (§1): B is low. We get: y = 3."),
+            "{text}"
+        );
+    }
 }

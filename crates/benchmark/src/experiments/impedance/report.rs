@@ -494,8 +494,13 @@ fn claims(text: &mut String, models: &[ModelAnalysis]) {
         claim_row(
             text,
             &format!(
-                "{}: 90 Hz VAF against Kirsch's 78–99 % (paper: only VEXAT inside)",
-                m.model
+                "{}: the 90 Hz VAF lies {} Kirsch's 78–99 % (the paper: only VEXAT's inside)",
+                m.model,
+                if m.model == "vexat" {
+                    "inside"
+                } else {
+                    "outside"
+                }
             ),
             format!("{} %", percent(vaf)),
             vaf.map(|v| {
