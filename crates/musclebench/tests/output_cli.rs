@@ -128,7 +128,9 @@ fn a_run_writes_run_info_beside_a_summary_that_does_not_change_between_runs() {
     assert_eq!(names(&first), names(&second));
 }
 
-/// Starts a long run into `out` and sends it `signal` once it has started writing.
+/// Starts a long run into `out` and sends it `signal` once it has started writing (VEXAT's
+/// force-length trials on one thread: seconds of work, where MAT_156's took 0.4 s, too little
+/// to be sure of catching it mid-run).
 fn interrupted_run(out: &Path, signal: &str) -> std::process::ExitStatus {
     let mut child = bin()
         .args([
@@ -138,7 +140,7 @@ fn interrupted_run(out: &Path, signal: &str) -> std::process::ExitStatus {
             "--threads",
             "1",
             "--models",
-            "mat156",
+            "vexat",
             "--out",
             s(out),
         ])
