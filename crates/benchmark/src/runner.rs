@@ -389,7 +389,10 @@ fn report_header(options: &RunOptions) -> String {
          Reproduction of Millard, Stutzig, Fehr & Siebert (2024), \"A benchmark of muscle models \
          to length changes great and small\": trials run on the one-muscle Rapier rig, analyses of \
          `protocols.md`, the paper's reported values from `paper_results.md`.\n\n\
-         - Models: {}\n- Trials: {scope}\n- Experimental data: {data}\n{paper}\n",
+         - Models: {}\n- Trials: {scope}\n- Experimental data: {data}\n{paper}\
+         - References to `protocols.md`, `paper_results.md`, `vexat.md` and the other spec \
+         files (with their sections, §) are to the files of `../shared/spec/` beside the \
+         workspace\n\n",
         models.join(", ")
     )
 }

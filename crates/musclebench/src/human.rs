@@ -1032,7 +1032,9 @@ pub fn report(
         "Every scene for every model and control mode ({} runs). Control levels: relaxed \
          excitation {}, braced neck {}, trunk {}, limbs {}; reflex latency {} s, threshold {} \
          l_opt/s, gain {} per l_opt/s; activation time constants {} / {} s; {}. Excursions are \
-         forward (x) displacements relative to the sled from the start.\n",
+         forward (x) displacements relative to the sled from the start. \"The sheet\" and its \
+         sections (§) are `../shared/spec/human_body/README.md` and `human_body.json` beside \
+         the workspace.\n",
         results.len(),
         settings.relaxed_excitation,
         settings.braced_neck_excitation,
