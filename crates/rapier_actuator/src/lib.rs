@@ -15,7 +15,8 @@
 //!
 //! * [`skeleton`] and [`scene`]: URDF skeletons and scene files (muscles on named links,
 //!   kinematic joint drivers, probes), built into a Rapier world and stepped;
-//! * `record` (cargo feature `rerun`, on by default): scenes recorded to Rerun `.rrd` files.
+//! * `record` (cargo feature `rerun`, opt-in): scenes recorded to Rerun `.rrd` files, with their
+//!   viewer layout.
 //!
 //! The muscle state stays `f64` whatever float the rigid solver uses; [`convert`] is the one
 //! place where the two meet.
