@@ -1,20 +1,10 @@
 //! Panel geometry independent of plotters: axis ranges, clipping of lines to the plotted
-//! box, the choice of the emptiest corner for the legend and annotations, tick labels.
+//! box, tick labels.
 
 use crate::{FigureError, Panel, Series};
 
 /// Fraction of the data span added on each side of an automatic axis range.
 const MARGIN_FRACTION: f64 = 0.05;
-
-/// Width of a corner region, as a fraction of the plotted width.
-const CORNER_WIDTH: f64 = 0.4;
-
-/// Height of a corner region, as a fraction of the plotted height.
-const CORNER_HEIGHT: f64 = 0.35;
-
-/// Height of the band above a horizontal line that its label occupies, as a fraction of the
-/// plotted height.
-const LABEL_BAND_HEIGHT: f64 = 0.1;
 
 /// Tick mantissas of a logarithmic axis, sparsest first.
 const LOG_MANTISSAS: [&[f64]; 3] = [
@@ -74,7 +64,7 @@ impl Axis {
     }
 
     /// Position of `v` along the axis, 0 at `lo` and 1 at `hi`.
-    fn fraction(self, v: f64) -> f64 {
+    pub(crate) fn fraction(self, v: f64) -> f64 {
         let (lo, hi) = (self.to_linear(self.lo), self.to_linear(self.hi));
         (self.to_linear(v) - lo) / (hi - lo)
     }
@@ -173,8 +163,9 @@ pub(crate) struct Bounds {
 }
 
 impl Bounds {
-    /// The panel's box: its explicit ranges, or ranges covering its points (the y range from
-    /// the points inside the x range) and its horizontal lines.
+    /// The panel's box: its explicit ranges, or ranges covering its points and vertical
+    /// lines (`-0.5..n - 0.5` for `n` categories), the y range from the points inside the x
+    /// range, the horizontal lines and the bands.
     ///
     /// # Errors
     /// [`FigureError::InvalidRange`] for an explicit range that is not finite, empty or
@@ -187,23 +178,55 @@ impl Bounds {
                 .flat_map(|s| s.points.iter().copied())
                 .filter(|&(x, y)| Axis::accepts(panel.x_log, x) && y.is_finite())
         };
-        let x = Axis::resolve(
-            panel,
-            "x",
-            panel.x_range,
-            panel.x_log,
-            points().map(|p| p.0),
-        )?;
+        let x = match (panel.x_range, panel.x_categories.len()) {
+            (None, categories) if categories > 0 && !panel.x_log => Self::categorical(categories),
+            (explicit, _) => Axis::resolve(
+                panel,
+                "x",
+                explicit,
+                panel.x_log,
+                points()
+                    .map(|p| p.0)
+                    .chain(panel.vertical_lines.iter().map(|line| line.x)),
+            )?,
+        };
         let ys = points()
             .filter(|&(px, _)| x.contains(px))
             .map(|p| p.1)
-            .chain(panel.horizontal_lines.iter().map(|line| line.0));
+            .chain(panel.horizontal_lines.iter().map(|line| line.0))
+            .chain(
+                panel
+                    .bands
+                    .iter()
+                    .flat_map(|band| [band.y_low, band.y_high]),
+            );
         let y = Axis::resolve(panel, "y", panel.y_range, false, ys)?;
         Ok(Self { x, y })
     }
 
+    /// The x axis of `count` categories at `0..count`, half a category beyond each end.
+    fn categorical(count: usize) -> Axis {
+        Axis {
+            lo: -0.5,
+            hi: count as f64 - 0.5,
+            log: false,
+        }
+    }
+
+    /// The box with its vertical range extended upwards by `fraction` of its span.
+    pub(crate) fn with_headroom(self, fraction: f64) -> Self {
+        let span = self.y.hi - self.y.lo;
+        Self {
+            y: Axis {
+                hi: self.y.hi + fraction * span,
+                ..self.y
+            },
+            ..self
+        }
+    }
+
     /// Whether the point lies in the box.
-    fn contains(&self, (x, y): (f64, f64)) -> bool {
+    pub(crate) fn contains(&self, (x, y): (f64, f64)) -> bool {
         self.x.contains(x) && self.y.contains(y)
     }
 
@@ -279,66 +302,6 @@ impl Bounds {
             left: t1 < 1.0,
         })
     }
-
-    /// The points of `panel` inside the box as fractions of its width and height (0 at the
-    /// left and bottom).
-    fn fractions<'p>(&'p self, panel: &'p Panel) -> impl Iterator<Item = (f64, f64)> + 'p {
-        panel
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().copied())
-            .filter(|&p| self.contains(p))
-            .map(|(x, y)| (self.x.fraction(x), self.y.fraction(y)))
-    }
-
-    /// The corners ordered from the fewest to the most points of `panel` inside them; ties
-    /// keep the preference upper right, upper left, lower right, lower left.
-    pub(crate) fn corners_by_emptiness(&self, panel: &Panel) -> [Corner; 4] {
-        let mut counts = Corner::ALL.map(|corner| (corner, 0_usize));
-        for (fx, fy) in self.fractions(panel) {
-            for (corner, count) in &mut counts {
-                if corner.covers(fx, fy) {
-                    *count += 1;
-                }
-            }
-        }
-        counts.sort_by_key(|&(_, count)| count);
-        counts.map(|(corner, _)| corner)
-    }
-
-    /// The end of a horizontal line at `y` where its label goes: not under a box in one of
-    /// the `taken` corners if possible, then the end with fewer points of `panel` just above
-    /// the line; the right end on a tie.
-    pub(crate) fn label_end(&self, panel: &Panel, y: f64, taken: &[Corner]) -> End {
-        let line = self.y.fraction(y);
-        let band = (line, line + LABEL_BAND_HEIGHT);
-        let (mut left, mut right) = (0_usize, 0_usize);
-        for (fx, fy) in self.fractions(panel) {
-            if (band.0..=band.1).contains(&fy) {
-                left += usize::from(fx <= CORNER_WIDTH);
-                right += usize::from(fx >= 1.0 - CORNER_WIDTH);
-            }
-        }
-        let blocked = |end: End| {
-            taken
-                .iter()
-                .any(|corner| corner.end() == end && corner.overlaps(band))
-        };
-        if (blocked(End::Right), right) <= (blocked(End::Left), left) {
-            End::Right
-        } else {
-            End::Left
-        }
-    }
-}
-
-/// An end of a horizontal line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum End {
-    /// The left end.
-    Left,
-    /// The right end.
-    Right,
 }
 
 /// Appends the current polyline to `runs` when it has a segment, and empties it.
@@ -360,73 +323,6 @@ struct ClippedSegment {
     entered: bool,
     /// The segment ends outside the box.
     left: bool,
-}
-
-/// A corner of a panel's plotted box.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Corner {
-    /// Top right.
-    UpperRight,
-    /// Top left.
-    UpperLeft,
-    /// Bottom right.
-    LowerRight,
-    /// Bottom left.
-    LowerLeft,
-}
-
-impl Corner {
-    /// All corners in order of preference.
-    const ALL: [Self; 4] = [
-        Self::UpperRight,
-        Self::UpperLeft,
-        Self::LowerRight,
-        Self::LowerLeft,
-    ];
-
-    /// Whether the corner region contains the point at fractions `fx`, `fy` of the box
-    /// (`fy` = 0 at the bottom).
-    fn covers(self, fx: f64, fy: f64) -> bool {
-        let right = fx >= 1.0 - CORNER_WIDTH;
-        let left = fx <= CORNER_WIDTH;
-        let top = fy >= 1.0 - CORNER_HEIGHT;
-        let bottom = fy <= CORNER_HEIGHT;
-        match self {
-            Self::UpperRight => right && top,
-            Self::UpperLeft => left && top,
-            Self::LowerRight => right && bottom,
-            Self::LowerLeft => left && bottom,
-        }
-    }
-
-    /// Whether the corner is on the right side.
-    pub(crate) fn is_right(self) -> bool {
-        matches!(self, Self::UpperRight | Self::LowerRight)
-    }
-
-    /// The side of the corner.
-    fn end(self) -> End {
-        if self.is_right() {
-            End::Right
-        } else {
-            End::Left
-        }
-    }
-
-    /// Whether the corner region's vertical extent meets the band `(bottom, top)` (fractions
-    /// of the plotted height).
-    fn overlaps(self, (bottom, top): (f64, f64)) -> bool {
-        if self.is_top() {
-            top >= 1.0 - CORNER_HEIGHT
-        } else {
-            bottom <= CORNER_HEIGHT
-        }
-    }
-
-    /// Whether the corner is at the top.
-    pub(crate) fn is_top(self) -> bool {
-        matches!(self, Self::UpperRight | Self::UpperLeft)
-    }
 }
 
 /// A tick label: at most four significant digits, no trailing zeros, scientific notation
@@ -542,47 +438,6 @@ mod tests {
         assert_eq!(
             runs,
             vec![vec![(0.5, 0.5), (0.5, 1.0)], vec![(0.6, 1.0), (0.6, 0.5)]]
-        );
-    }
-
-    #[test]
-    fn emptiest_corner_comes_first() {
-        let panel = Panel {
-            series: vec![Series::new(
-                "s",
-                vec![(0.9, 0.9), (0.1, 0.9), (0.9, 0.1)],
-                SeriesStyle::Markers,
-                Color::rgb(0, 0, 0),
-            )],
-            ..Panel::default()
-        };
-        assert_eq!(
-            linear_box().corners_by_emptiness(&panel)[0],
-            Corner::LowerLeft
-        );
-    }
-
-    #[test]
-    fn line_label_avoids_the_data() {
-        let panel = Panel {
-            series: vec![Series::new(
-                "s",
-                vec![(0.9, 0.55), (0.8, 0.52)],
-                SeriesStyle::Markers,
-                Color::rgb(0, 0, 0),
-            )],
-            ..Panel::default()
-        };
-        let bounds = linear_box();
-        assert_eq!(bounds.label_end(&panel, 0.5, &[]), End::Left);
-        assert_eq!(bounds.label_end(&panel, 0.1, &[]), End::Right);
-        assert_eq!(
-            bounds.label_end(&panel, 0.1, &[Corner::LowerRight]),
-            End::Left
-        );
-        assert_eq!(
-            bounds.label_end(&panel, 0.1, &[Corner::UpperRight]),
-            End::Right
         );
     }
 

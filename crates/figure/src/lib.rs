@@ -34,11 +34,13 @@
 //! A figure is a grid of `columns` × [`Figure::rows`] cells of `panel_size_px` each, below a
 //! title band of [`TITLE_BAND_PX`] pixels when the title is not empty; [`Figure::size_px`]
 //! gives the resulting image size. Each panel has its title on top, tick labels and axis
-//! descriptions at the left and bottom, a legend of its labelled series in the corner of the
-//! plot with the fewest data points and its annotations in the next emptiest corner.
-//! Horizontal reference lines are dashed, their labels above the end of the line with less
-//! data. A logarithmic x axis is labelled at decades (or 1-2-5 / 1…9 multiples when it
-//! spans too few) with minor grid lines.
+//! descriptions at the left and bottom, a legend (its labelled series, bands and vertical
+//! lines) and a box of its annotations. No legend, annotation or line label covers a plotted
+//! point or line: [`Figure::layout`] places each where it keeps clear of the data as drawn,
+//! and [`FigureLayout::overlaps`] checks it. Horizontal and vertical reference lines are
+//! dashed; bands are shaded under the series. A logarithmic x axis is labelled at decades (or
+//! 1-2-5 / 1…9 multiples when it spans too few) with minor grid lines; a categorical one
+//! ([`Panel::x_categories`]) by its category names.
 //!
 //! The image is drawn at twice its size and averaged down, which antialiases lines, markers
 //! and text; it is written only once completely drawn.
@@ -49,6 +51,10 @@
 
 mod font;
 mod geometry;
+mod layout;
+mod legend;
+mod metrics;
+mod placement;
 mod raster;
 mod render;
 mod text;
@@ -60,9 +66,16 @@ use plotters_backend::DrawingErrorKind;
 use plotters_bitmap::BitMapBackendError;
 
 pub use font::{FONT_ENV_VAR, FontError, ensure_font, find_font, font_candidates};
+pub use layout::{BoxKind, FigureLayout, Overlap, PanelLayout, PixelRect, PlacedBox};
 
 /// Height in pixels of the band that holds the figure title (absent when the title is empty).
 pub const TITLE_BAND_PX: u32 = 40;
+
+/// Radius in pixels of a series' markers in the written image.
+pub const MARKER_RADIUS_PX: u32 = 3;
+
+/// Width in pixels of a series' lines in the written image.
+pub const LINE_WIDTH_PX: u32 = 2;
 
 /// The size of one panel, in pixels, of a [`Figure::new`].
 pub const DEFAULT_PANEL_SIZE_PX: (u32, u32) = (520, 380);
@@ -150,9 +163,41 @@ pub struct Panel {
     /// Text lines drawn in a corner of the plot, e.g. `"RMSE 0.05 fo"`.
     pub annotations: Vec<String>,
     /// Dashed horizontal reference lines `(y, label)` across the plot, e.g. injury
-    /// thresholds; the label (may be empty) is written above the end of the line with less
-    /// data, away from the legend and annotations.
+    /// thresholds; the label (may be empty) is written beside the line where it covers no
+    /// data, legend or annotation, preferably above its right end.
     pub horizontal_lines: Vec<(f64, String)>,
+    /// Dashed vertical marker lines across the plot, e.g. the onset of a pulse; a labelled
+    /// one has a legend entry.
+    pub vertical_lines: Vec<VerticalLine>,
+    /// Shaded horizontal bands across the plot, e.g. a published mean ± SD, drawn under the
+    /// series; a labelled one has a legend entry.
+    pub bands: Vec<Band>,
+    /// Names of the categories of a categorical horizontal axis: when not empty, category
+    /// `i` sits at `x = i` and is labelled by its name, and the automatic x range is
+    /// `-0.5..n - 0.5`. Use [`SeriesStyle::Markers`] for categorical data.
+    pub x_categories: Vec<String>,
+}
+
+/// A dashed vertical line at `x` across a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VerticalLine {
+    /// Where the line is, in data units of the horizontal axis.
+    pub x: f64,
+    /// Legend entry; an empty label gives none.
+    pub label: String,
+}
+
+/// A shaded horizontal band between `y_low` and `y_high` across a panel, e.g. mean ± SD.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// Legend entry; an empty label gives none.
+    pub label: String,
+    /// Lower edge, in data units of the vertical axis.
+    pub y_low: f64,
+    /// Upper edge, in data units of the vertical axis.
+    pub y_high: f64,
+    /// Colour of the shade (drawn translucent) and of its legend sample.
+    pub color: Color,
 }
 
 impl Panel {
@@ -227,19 +272,40 @@ impl Figure {
     ///
     /// # Errors
     /// [`FigureError::InvalidLayout`] for zero columns or an empty panel size,
-    /// [`FigureError::InvalidRange`] for an unusable explicit range, [`FigureError::Font`]
+    /// [`FigureError::InvalidRange`] for an unusable explicit range,
+    /// [`FigureError::Crowded`] when a panel's boxes find no room clear of its data,
+    /// [`FigureError::Font`]
     /// when no font can be registered, [`FigureError::Backend`] when plotting fails,
     /// [`FigureError::NotPng`] when the name does not end in `.png`, [`FigureError::Write`]
     /// when the file cannot be created and [`FigureError::Encode`] when the PNG cannot be
     /// encoded or written.
     pub fn save_png(&self, path: impl AsRef<Path>) -> Result<(), FigureError> {
+        self.check_size()?;
+        render::save_png(self, path.as_ref(), font::figure_font()?)
+    }
+
+    /// Where each panel's plot, legend, annotation box and line labels go, in pixels of the
+    /// written image, as [`Figure::save_png`] draws them: each box where it keeps clear of
+    /// the plotted data, preferably in a corner (upper right, upper left, lower right,
+    /// lower left, in that order), the legend in up to three columns, and the vertical range
+    /// extended upwards (by steps of a tenth, at most doubled) when there is no such place.
+    ///
+    /// # Errors
+    /// As [`Figure::save_png`], without the file errors.
+    pub fn layout(&self) -> Result<FigureLayout, FigureError> {
+        self.check_size()?;
+        Ok(FigureLayout::of(&layout::plan(self, font::figure_font()?)?))
+    }
+
+    /// [`FigureError::InvalidLayout`] for zero columns or an empty panel size.
+    fn check_size(&self) -> Result<(), FigureError> {
         if self.columns == 0 || self.panel_size_px.0 == 0 || self.panel_size_px.1 == 0 {
             return Err(FigureError::InvalidLayout {
                 columns: self.columns,
                 panel_size_px: self.panel_size_px,
             });
         }
-        render::save_png(self, path.as_ref(), font::figure_font()?)
+        Ok(())
     }
 }
 
@@ -288,6 +354,16 @@ pub enum FigureError {
         lo: f64,
         /// Upper end given.
         hi: f64,
+    },
+    /// A panel's legend, annotations and line labels cannot all be placed clear of its
+    /// data, even with its vertical range doubled (too many entries for the panel's size).
+    #[error(
+        "panel {panel:?}: its legend, annotations and line labels do not fit clear of the \
+         data; use larger panels or fewer labelled series"
+    )]
+    Crowded {
+        /// Title of the panel.
+        panel: String,
     },
     /// The figure has no columns or its panels have no area.
     #[error(

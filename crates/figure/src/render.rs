@@ -1,4 +1,5 @@
-//! Drawing of a [`Figure`] with plotters, at [`SUPERSAMPLING`] times the output size.
+//! Drawing of a [`Figure`] with plotters, at [`SUPERSAMPLING`] times the output size, after
+//! its layout is planned (see [`crate::layout`]).
 
 use std::path::Path;
 
@@ -11,138 +12,63 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters_bitmap::BitMapBackendError;
 
 use crate::font::FONT_FAMILY;
-use crate::geometry::{Bounds, Corner, End, format_tick};
+use crate::geometry::{Bounds, format_tick};
+use crate::layout::{self, FigureLayout, PanelPlan};
+use crate::legend::{self, Arrangement, Sample};
+use crate::metrics::M;
+use crate::placement::Rect;
 use crate::raster::{SUPERSAMPLING, render_png};
 use crate::{Figure, FigureError, Panel, Series, SeriesStyle};
-
-/// Sizes of the figure's elements, in pixels.
-struct Metrics {
-    /// Font size of the figure title.
-    title_font: u32,
-    /// Font size of a panel title.
-    panel_title_font: u32,
-    /// Font size of the axis descriptions.
-    axis_desc_font: u32,
-    /// Font size of tick labels, legend, annotations and reference-line labels.
-    small_font: u32,
-    /// Margin around each panel's chart.
-    panel_margin: u32,
-    /// Height of the area under the plot for tick labels and the x description.
-    x_label_area: u32,
-    /// Width of the area left of the plot for tick labels and the y description.
-    y_label_area: u32,
-    /// Stroke width of axes, grid and frames.
-    thin_line: u32,
-    /// Stroke width of series lines.
-    line_width: u32,
-    /// Length of the tick marks.
-    tick_mark: i32,
-    /// Radius of series markers.
-    marker_radius: i32,
-    /// Dash length and gap of dashed series.
-    dash: (i32, i32),
-    /// Dash length and gap of horizontal reference lines.
-    reference_dash: (i32, i32),
-    /// Width of a legend glyph.
-    glyph_width: i32,
-    /// Padding inside the annotation and label boxes.
-    box_padding: i32,
-    /// Distance of the annotation box from the plot's edges.
-    box_inset: i32,
-    /// Vertical gap between annotation lines.
-    line_gap: i32,
-}
-
-impl Metrics {
-    /// All sizes multiplied by `k`.
-    const fn scaled(self, k: u32) -> Self {
-        let i = k as i32;
-        Self {
-            title_font: self.title_font * k,
-            panel_title_font: self.panel_title_font * k,
-            axis_desc_font: self.axis_desc_font * k,
-            small_font: self.small_font * k,
-            panel_margin: self.panel_margin * k,
-            x_label_area: self.x_label_area * k,
-            y_label_area: self.y_label_area * k,
-            thin_line: self.thin_line * k,
-            line_width: self.line_width * k,
-            tick_mark: self.tick_mark * i,
-            marker_radius: self.marker_radius * i,
-            dash: (self.dash.0 * i, self.dash.1 * i),
-            reference_dash: (self.reference_dash.0 * i, self.reference_dash.1 * i),
-            glyph_width: self.glyph_width * i,
-            box_padding: self.box_padding * i,
-            box_inset: self.box_inset * i,
-            line_gap: self.line_gap * i,
-        }
-    }
-}
-
-/// The sizes in the written image.
-const OUTPUT: Metrics = Metrics {
-    title_font: 24,
-    panel_title_font: 19,
-    axis_desc_font: 16,
-    small_font: 14,
-    panel_margin: 10,
-    x_label_area: 50,
-    y_label_area: 66,
-    thin_line: 1,
-    line_width: 2,
-    tick_mark: 4,
-    marker_radius: 3,
-    dash: (8, 5),
-    reference_dash: (6, 4),
-    glyph_width: 24,
-    box_padding: 5,
-    box_inset: 10,
-    line_gap: 3,
-};
-
-/// The sizes drawn.
-const M: Metrics = OUTPUT.scaled(SUPERSAMPLING);
 
 /// Approximate number of tick labels per axis.
 const TICKS_PER_AXIS: usize = 6;
 
 /// Text colour.
 const TEXT_COLOR: RGBColor = RGBColor(20, 20, 20);
-/// Colour of horizontal reference lines and their labels.
+/// Colour of reference lines and their labels.
 const REFERENCE_COLOR: RGBColor = RGBColor(150, 30, 30);
 /// Opacity of the white behind the legend, annotations and line labels.
 const BACKDROP_OPACITY: f64 = 0.85;
+/// Opacity of a band's shade.
+const BAND_OPACITY: f64 = 0.18;
 
 /// The chart of a panel: a linear or logarithmic x axis, a linear y axis.
 type Chart<'a, DB, X> = ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>;
 
-/// Draws `figure` and writes it to `path` as a PNG file.
+/// Draws `figure` and writes it to `path` as a PNG file; nothing is written when a box of
+/// the planned layout would cover data.
 pub(crate) fn save_png(
     figure: &Figure,
     path: &Path,
     font: &'static FontRef<'static>,
 ) -> Result<(), FigureError> {
-    let bounds = figure
-        .panels
-        .iter()
-        .map(Bounds::of)
-        .collect::<Result<Vec<_>, _>>()?;
+    let plans = layout::plan(figure, font)?;
+    if let Some(overlap) = FigureLayout::of(&plans).overlaps(figure).first() {
+        return Err(FigureError::Crowded {
+            panel: figure.panels[overlap.panel].title.clone(),
+        });
+    }
     render_png(path, figure.size_px(), font, |canvas| {
-        draw_figure(figure, &bounds, canvas)
+        draw_figure(figure, &plans, canvas)
     })
 }
 
-/// Draws the title band and the grid of panels on `root`.
+/// Draws the title band and the panels on `root`.
 fn draw_figure<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
     figure: &Figure,
-    bounds: &[Bounds],
+    plans: &[PanelPlan],
     root: &DrawingArea<DB, Shift>,
 ) -> Result<(), FigureError> {
-    let (band, body) = root.split_vertically(figure.title_band_px() * SUPERSAMPLING);
+    let (band, _) = root.split_vertically(figure.title_band_px() * SUPERSAMPLING);
     draw_title(&band, &figure.title)?;
-    let cells = body.split_evenly((figure.rows(), figure.columns));
-    for ((cell, panel), bounds) in cells.iter().zip(&figure.panels).zip(bounds) {
-        draw_panel(cell, panel, *bounds)?;
+    for (panel, plan) in figure.panels.iter().zip(plans) {
+        draw_caption(root, panel, plan)?;
+        let chart = plan.frame.chart;
+        let area = root.clone().shrink(
+            (chart.x0, chart.y0),
+            (width(chart).max(0) as u32, height(chart).max(0) as u32),
+        );
+        draw_panel(&area, panel, plan)?;
     }
     Ok(())
 }
@@ -162,27 +88,44 @@ fn draw_title<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
         .map_err(FigureError::Backend)
 }
 
-/// Draws one panel in its grid cell.
-fn draw_panel<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
-    cell: &DrawingArea<DB, Shift>,
+/// Writes the panel's title centred at the top of its cell.
+fn draw_caption<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
+    root: &DrawingArea<DB, Shift>,
     panel: &Panel,
-    bounds: Bounds,
+    plan: &PanelPlan,
 ) -> Result<(), FigureError> {
+    if panel.title.is_empty() {
+        return Ok(());
+    }
+    let inner = plan.frame.inner;
+    let style = text_style(M.panel_title_font).pos(Pos::new(HPos::Center, VPos::Top));
+    let top_centre = ((inner.x0 + inner.x1) / 2, inner.y0);
+    root.draw(&Text::new(panel.title.as_str(), top_centre, style))
+        .map_err(FigureError::Backend)
+}
+
+/// Draws one panel's chart in `area` (the plot and its tick-label areas).
+fn draw_panel<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    plan: &PanelPlan,
+) -> Result<(), FigureError> {
+    let bounds = plan.placement.bounds;
     let x = bounds.x.lo..bounds.x.hi;
     if bounds.x.log {
         let ticks = bounds.x.log_ticks();
         let x = x.log_scale().with_key_points(ticks.labelled);
-        draw_chart(cell, panel, bounds, x.with_light_points(ticks.minor))
+        draw_chart(area, panel, plan, x.with_light_points(ticks.minor))
     } else {
-        draw_chart(cell, panel, bounds, x)
+        draw_chart(area, panel, plan, x)
     }
 }
 
-/// Draws one panel with the x axis `x` (linear or logarithmic).
+/// Draws one panel with the x axis `x` (linear, logarithmic or categorical).
 fn draw_chart<DB, X>(
-    cell: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Shift>,
     panel: &Panel,
-    bounds: Bounds,
+    plan: &PanelPlan,
     x: X,
 ) -> Result<(), FigureError>
 where
@@ -190,72 +133,59 @@ where
     X: AsRangedCoord<Value = f64>,
     X::CoordDescType: ValueFormatter<f64>,
 {
-    let mut builder = ChartBuilder::on(cell);
-    builder
-        .margin(M.panel_margin)
+    let bounds = plan.placement.bounds;
+    let mut chart = ChartBuilder::on(area)
         .x_label_area_size(M.x_label_area)
-        .y_label_area_size(M.y_label_area);
-    if !panel.title.is_empty() {
-        builder.caption(&panel.title, text_style(M.panel_title_font));
-    }
-    let mut chart = builder
+        .y_label_area_size(M.y_label_area)
         .build_cartesian_2d(x, bounds.y.lo..bounds.y.hi)
         .map_err(FigureError::Backend)?;
-    let boxes = BoxCorners::of(panel, bounds);
+    debug_assert_eq!(
+        chart.plotting_area().dim_in_pixel(),
+        (
+            width(plan.frame.plot) as u32,
+            height(plan.frame.plot) as u32
+        ),
+        "the planned plot is the one plotters draws"
+    );
     draw_mesh(&mut chart, panel)?;
-    draw_horizontal_lines(&mut chart, panel, bounds)?;
+    draw_categories(area, &chart, panel)?;
+    draw_bands(&mut chart, panel, bounds)?;
+    draw_reference_lines(&mut chart, panel, bounds)?;
     for series in &panel.series {
         draw_series(&mut chart, series, bounds)?;
     }
-    draw_line_labels(&mut chart, panel, bounds, &boxes.taken())?;
-    if let Some(corner) = boxes.legend {
-        draw_legend(&mut chart, corner)?;
+    let plot = chart.plotting_area().strip_coord_spec();
+    let placement = &plan.placement;
+    for &(index, rect) in &placement.line_labels {
+        draw_line_label(&plot, &panel.horizontal_lines[index].1, rect)?;
     }
-    if let Some(corner) = boxes.annotations {
-        draw_annotations(&chart, &panel.annotations, corner)?;
+    if let (Some((_, rect)), Some(arrangement)) = (placement.legend, &plan.legend) {
+        draw_legend(&plot, panel, arrangement, rect)?;
+    }
+    if let Some(rect) = placement.annotations {
+        draw_annotations(&plot, &panel.annotations, rect, plan.annotation_pitch)?;
     }
     Ok(())
 }
 
-/// Where a panel's legend and annotation boxes go: the emptiest corners.
-struct BoxCorners {
-    /// Corner of the legend, if any series has a label.
-    legend: Option<Corner>,
-    /// Corner of the annotations, if there are any.
-    annotations: Option<Corner>,
-}
-
-impl BoxCorners {
-    /// The legend in the emptiest corner, the annotations in the next emptiest.
-    fn of(panel: &Panel, bounds: Bounds) -> Self {
-        let corners = bounds.corners_by_emptiness(panel);
-        let has_legend = panel.series.iter().any(|s| !s.label.is_empty());
-        let has_annotations = !panel.annotations.is_empty();
-        Self {
-            legend: has_legend.then_some(corners[0]),
-            annotations: has_annotations.then_some(corners[usize::from(has_legend)]),
-        }
-    }
-
-    /// The corners holding a box.
-    fn taken(&self) -> Vec<Corner> {
-        self.legend.into_iter().chain(self.annotations).collect()
-    }
-}
-
 /// Draws axes, tick labels, axis descriptions and a light grid (with minor lines on a
-/// logarithmic axis, whose ticks carry them).
+/// logarithmic axis, whose ticks carry them); a categorical x axis gets no numeric ticks.
 fn draw_mesh<'a, DB, X>(chart: &mut Chart<'a, DB, X>, panel: &Panel) -> Result<(), FigureError>
 where
     DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     let formatter = |v: &f64| format_tick(*v);
+    let x_labels = if panel.x_categories.is_empty() {
+        TICKS_PER_AXIS
+    } else {
+        0
+    };
     chart
         .configure_mesh()
         .x_desc(panel.x_label.as_str())
         .y_desc(panel.y_label.as_str())
-        .x_labels(TICKS_PER_AXIS)
+        .x_labels(x_labels)
         .y_labels(TICKS_PER_AXIS)
         .x_label_formatter(&formatter)
         .y_label_formatter(&formatter)
@@ -270,17 +200,62 @@ where
         .map_err(FigureError::Backend)
 }
 
-/// The panel's horizontal reference lines inside the y range, as their two ends and label.
-fn visible_lines(panel: &Panel, bounds: Bounds) -> impl Iterator<Item = ([(f64, f64); 2], &str)> {
-    panel
-        .horizontal_lines
-        .iter()
-        .filter(move |(y, _)| bounds.y.contains(*y))
-        .map(move |(y, label)| ([(bounds.x.lo, *y), (bounds.x.hi, *y)], label.as_str()))
+/// Writes the names of a categorical x axis under their positions, with tick marks.
+fn draw_categories<'a, DB, X>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &Chart<'a, DB, X>,
+    panel: &Panel,
+) -> Result<(), FigureError>
+where
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let base = area.get_base_pixel();
+    let y_bottom = chart.y_range().start;
+    let style = text_style(M.small_font).pos(Pos::new(HPos::Center, VPos::Top));
+    let tick = TEXT_COLOR.stroke_width(M.thin_line);
+    for (i, name) in panel.x_categories.iter().enumerate() {
+        let (x, y) = chart.backend_coord(&(i as f64, y_bottom));
+        let (x, y) = (x - base.0, y - base.1);
+        area.draw(&PathElement::new(vec![(x, y), (x, y + M.tick_mark)], tick))
+            .map_err(FigureError::Backend)?;
+        let top = y + M.tick_mark + M.box_padding;
+        area.draw(&Text::new(name.as_str(), (x, top), style.clone()))
+            .map_err(FigureError::Backend)?;
+    }
+    Ok(())
 }
 
-/// Draws the panel's dashed horizontal reference lines (those inside the y range).
-fn draw_horizontal_lines<'a, DB, X>(
+/// Shades the panel's bands (clipped to the y range), under everything else.
+fn draw_bands<'a, DB, X>(
+    chart: &mut Chart<'a, DB, X>,
+    panel: &Panel,
+    bounds: Bounds,
+) -> Result<(), FigureError>
+where
+    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let clip = |y: f64| y.clamp(bounds.y.lo, bounds.y.hi);
+    let shades = panel
+        .bands
+        .iter()
+        .filter(|band| band.y_low.is_finite() && band.y_high.is_finite())
+        .map(|band| {
+            Rectangle::new(
+                [
+                    (bounds.x.lo, clip(band.y_low)),
+                    (bounds.x.hi, clip(band.y_high)),
+                ],
+                rgb(band.color).mix(BAND_OPACITY).filled(),
+            )
+        });
+    chart.draw_series(shades).map_err(FigureError::Backend)?;
+    Ok(())
+}
+
+/// Draws the panel's dashed horizontal and vertical reference lines inside its ranges.
+fn draw_reference_lines<'a, DB, X>(
     chart: &mut Chart<'a, DB, X>,
     panel: &Panel,
     bounds: Bounds,
@@ -291,7 +266,17 @@ where
 {
     let (dash, gap) = M.reference_dash;
     let style = REFERENCE_COLOR.stroke_width(M.thin_line);
-    for (ends, _) in visible_lines(panel, bounds) {
+    let horizontal = panel
+        .horizontal_lines
+        .iter()
+        .filter(|(y, _)| bounds.y.contains(*y))
+        .map(|(y, _)| [(bounds.x.lo, *y), (bounds.x.hi, *y)]);
+    let vertical = panel
+        .vertical_lines
+        .iter()
+        .filter(|line| bounds.x.contains(line.x))
+        .map(|line| [(line.x, bounds.y.lo), (line.x, bounds.y.hi)]);
+    for ends in horizontal.chain(vertical) {
         chart
             .draw_series(DashedLineSeries::new(ends, dash, gap, style))
             .map_err(FigureError::Backend)?;
@@ -299,66 +284,20 @@ where
     Ok(())
 }
 
-/// Writes the labels of the visible reference lines, each above the end of its line with
-/// less data and no box (`taken` corners).
-fn draw_line_labels<'a, DB, X>(
-    chart: &mut Chart<'a, DB, X>,
-    panel: &Panel,
-    bounds: Bounds,
-    taken: &[Corner],
-) -> Result<(), FigureError>
-where
-    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
-    let labelled = visible_lines(panel, bounds).filter(|(_, label)| !label.is_empty());
-    for (ends, label) in labelled {
-        let end = bounds.label_end(panel, ends[0].1, taken);
-        draw_line_label(chart, label, end, ends)?;
-    }
-    Ok(())
-}
-
-/// Writes `label` on a white backdrop just above `end` of the line between `ends`.
-fn draw_line_label<'a, DB, X>(
-    chart: &mut Chart<'a, DB, X>,
+/// Writes a reference line's `label` on a white backdrop filling `rect` of the plot.
+fn draw_line_label<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
+    plot: &DrawingArea<DB, Shift>,
     label: &str,
-    end: End,
-    ends: [(f64, f64); 2],
-) -> Result<(), FigureError>
-where
-    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
+    rect: Rect,
+) -> Result<(), FigureError> {
+    draw_backdrop(plot, rect, false)?;
     let style = text_style(M.small_font).color(&REFERENCE_COLOR);
-    let (width, height) = chart
-        .plotting_area()
-        .estimate_text_size(label, &style)
-        .map_err(FigureError::Backend)?;
-    let (width, height) = (px(width), px(height));
-    let (anchor, left) = match end {
-        End::Left => (ends[0], M.box_padding),
-        End::Right => (ends[1], -M.box_padding - width),
-    };
-    let bottom = -px(M.thin_line);
-    let top = bottom - height;
-    let half_padding = M.box_padding / 2;
-    let backdrop = Rectangle::new(
-        [
-            (left - half_padding, top),
-            (left + width + half_padding, bottom),
-        ],
-        WHITE.mix(BACKDROP_OPACITY).filled(),
-    );
-    let text =
-        EmptyElement::at(anchor) + backdrop + Text::new(label.to_owned(), (left, top), style);
-    chart
-        .draw_series(std::iter::once(text))
-        .map_err(FigureError::Backend)?;
-    Ok(())
+    let origin = (rect.x0 + M.box_padding / 2, rect.y0);
+    plot.draw(&Text::new(label, origin, style))
+        .map_err(FigureError::Backend)
 }
 
-/// Draws one series (lines clipped to the plot, markers inside it) and its legend entry.
+/// Draws one series (lines clipped to the plot, markers inside it).
 fn draw_series<'a, DB, X>(
     chart: &mut Chart<'a, DB, X>,
     series: &Series,
@@ -398,144 +337,141 @@ where
             .draw_series(markers.map(|p| Circle::new(p, M.marker_radius, color.filled())))
             .map_err(FigureError::Backend)?;
     }
-    add_legend_entry(chart, series)
-}
-
-/// Registers the series' legend entry (none for an empty label).
-fn add_legend_entry<'a, DB, X>(
-    chart: &mut Chart<'a, DB, X>,
-    series: &Series,
-) -> Result<(), FigureError>
-where
-    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
-    if series.label.is_empty() {
-        return Ok(());
-    }
-    let (style, color) = (series.style, rgb(series.color));
-    chart
-        .draw_series(std::iter::empty::<EmptyElement<(f64, f64), DB>>())
-        .map_err(FigureError::Backend)?
-        .label(series.label.as_str())
-        .legend(move |origin| legend_glyph(style, color, origin));
     Ok(())
 }
 
-/// The legend sample of a series style at `origin`: two line segments (one continuous line,
-/// or two dashes) and a marker in the middle, the parts the style lacks drawn transparent.
-fn legend_glyph<'a, DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a>(
-    style: SeriesStyle,
-    color: RGBColor,
-    origin: (i32, i32),
-) -> impl IntoDynElement<'a, DB, (i32, i32)> {
-    let has_line = style != SeriesStyle::Markers;
-    let has_marker = matches!(style, SeriesStyle::Markers | SeriesStyle::LineWithMarkers);
-    let gap = if style == SeriesStyle::Dashed {
-        M.glyph_width / 4
-    } else {
-        0
-    };
-    let first_end = (M.glyph_width - gap) / 2;
-    let part = |shown: bool, filled: bool| ShapeStyle {
-        color: if shown { color.to_rgba() } else { TRANSPARENT },
-        filled,
-        stroke_width: M.line_width,
-    };
-    let segment =
-        |from: i32, to: i32| PathElement::new(vec![(from, 0), (to, 0)], part(has_line, false));
-    EmptyElement::at(origin)
-        + segment(0, first_end)
-        + segment(first_end + gap, M.glyph_width)
-        + Circle::new(
-            (M.glyph_width / 2, 0),
-            M.marker_radius,
-            part(has_marker, true),
-        )
-}
-
-/// Draws the legend of the labelled series in `corner` of the plot.
-fn draw_legend<'a, DB, X>(chart: &mut Chart<'a, DB, X>, corner: Corner) -> Result<(), FigureError>
-where
-    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
-    chart
-        .configure_series_labels()
-        .position(legend_position(corner))
-        .margin(M.box_inset)
-        .legend_area_size(M.glyph_width + 2 * M.box_padding)
-        .label_font(text_style(M.small_font))
-        .background_style(WHITE.mix(BACKDROP_OPACITY))
-        .border_style(BLACK.mix(0.3).stroke_width(M.thin_line))
-        .draw()
-        .map_err(FigureError::Backend)
-}
-
-/// plotters' legend position for a corner.
-fn legend_position(corner: Corner) -> SeriesLabelPosition {
-    match corner {
-        Corner::UpperRight => SeriesLabelPosition::UpperRight,
-        Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
-        Corner::LowerRight => SeriesLabelPosition::LowerRight,
-        Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
-    }
-}
-
-/// Writes the annotation lines (at least one) in a framed box in `corner` of the plot.
-fn draw_annotations<'a, DB, X>(
-    chart: &Chart<'a, DB, X>,
-    lines: &[String],
-    corner: Corner,
-) -> Result<(), FigureError>
-where
-    DB: DrawingBackend<ErrorType = BitMapBackendError> + 'a,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
-    let area = chart.plotting_area().strip_coord_spec();
+/// Draws the legend of `panel` in `rect` of the plot, laid out by `arrangement`.
+fn draw_legend<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
+    plot: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    arrangement: &Arrangement,
+    rect: Rect,
+) -> Result<(), FigureError> {
+    draw_backdrop(plot, rect, true)?;
     let style = text_style(M.small_font);
-    let mut text_width = 0;
-    let mut line_height = 0;
-    for line in lines {
-        let (width, height) = area
-            .estimate_text_size(line, &style)
-            .map_err(FigureError::Backend)?;
-        text_width = text_width.max(px(width));
-        line_height = line_height.max(px(height) + M.line_gap);
-    }
-    let count = i32::try_from(lines.len()).unwrap_or(i32::MAX);
-    let size = (
-        text_width + 2 * M.box_padding,
-        line_height.saturating_mul(count) - M.line_gap + 2 * M.box_padding,
-    );
-    let (x0, y0) = box_origin(area.dim_in_pixel(), size, corner);
-    let frame = [(x0, y0), (x0 + size.0, y0 + size.1)];
-    let border = BLACK.mix(0.3).stroke_width(M.thin_line);
-    area.draw(&Rectangle::new(frame, WHITE.mix(BACKDROP_OPACITY).filled()))
-        .map_err(FigureError::Backend)?;
-    area.draw(&Rectangle::new(frame, border))
-        .map_err(FigureError::Backend)?;
-    for (row, line) in (0..).zip(lines) {
-        let origin = (x0 + M.box_padding, y0 + M.box_padding + row * line_height);
-        area.draw(&Text::new(line.as_str(), origin, style.clone()))
+    let row_height = arrangement.row_height();
+    for (index, entry) in legend::entries(panel).iter().enumerate() {
+        let (dx, dy) = arrangement.entry_origin(index);
+        let (x, y) = (rect.x0 + dx, rect.y0 + dy);
+        draw_sample(
+            plot,
+            entry.sample,
+            rgb(entry.color),
+            (x, y + row_height / 2),
+        )?;
+        let text = (x + arrangement.text_offset(), y);
+        plot.draw(&Text::new(entry.label, text, style.clone()))
             .map_err(FigureError::Backend)?;
     }
     Ok(())
 }
 
-/// Top-left pixel of a box of `size` placed in `corner` of an area of `area` pixels.
-fn box_origin(area: (u32, u32), size: (i32, i32), corner: Corner) -> (i32, i32) {
-    let x = if corner.is_right() {
-        px(area.0) - size.0 - M.box_inset
-    } else {
-        M.box_inset
-    };
-    let y = if corner.is_top() {
-        M.box_inset
-    } else {
-        px(area.1) - size.1 - M.box_inset
-    };
-    (x, y)
+/// Draws a legend sample with its left end at `origin` (vertically centred on it).
+fn draw_sample<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
+    plot: &DrawingArea<DB, Shift>,
+    sample: Sample,
+    color: RGBColor,
+    (x, y): (i32, i32),
+) -> Result<(), FigureError> {
+    let w = M.glyph_width;
+    let line = color.stroke_width(M.line_width);
+    match sample {
+        Sample::Series(style) => {
+            if style != SeriesStyle::Markers {
+                let gap = if style == SeriesStyle::Dashed {
+                    w / 4
+                } else {
+                    0
+                };
+                let half = (w - gap) / 2;
+                for (from, to) in [(x, x + half), (x + half + gap, x + w)] {
+                    plot.draw(&PathElement::new(vec![(from, y), (to, y)], line))
+                        .map_err(FigureError::Backend)?;
+                }
+            }
+            if matches!(style, SeriesStyle::Markers | SeriesStyle::LineWithMarkers) {
+                plot.draw(&Circle::new(
+                    (x + w / 2, y),
+                    M.marker_radius,
+                    color.filled(),
+                ))
+                .map_err(FigureError::Backend)?;
+            }
+            Ok(())
+        }
+        Sample::Band => {
+            let half = M.marker_radius * 2;
+            let corners = [(x, y - half), (x + w, y + half)];
+            plot.draw(&Rectangle::new(
+                corners,
+                color.mix(BAND_OPACITY * 2.0).filled(),
+            ))
+            .map_err(FigureError::Backend)
+        }
+        Sample::VerticalLine => {
+            let (dash, gap) = M.reference_dash;
+            let half = dash + gap / 2;
+            let style = REFERENCE_COLOR.stroke_width(M.line_width);
+            for (from, to) in [(y - half, y - gap / 2), (y + gap / 2, y + half)] {
+                plot.draw(&PathElement::new(
+                    vec![(x + w / 2, from), (x + w / 2, to)],
+                    style,
+                ))
+                .map_err(FigureError::Backend)?;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// Writes the annotation lines in a framed box filling `rect` of the plot, `pitch` apart.
+fn draw_annotations<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
+    plot: &DrawingArea<DB, Shift>,
+    lines: &[String],
+    rect: Rect,
+    pitch: i32,
+) -> Result<(), FigureError> {
+    draw_backdrop(plot, rect, true)?;
+    let style = text_style(M.small_font);
+    for (row, line) in (0..).zip(lines) {
+        let origin = (
+            rect.x0 + M.box_padding,
+            rect.y0 + M.box_padding + row * pitch,
+        );
+        plot.draw(&Text::new(line.as_str(), origin, style.clone()))
+            .map_err(FigureError::Backend)?;
+    }
+    Ok(())
+}
+
+/// Fills `rect` with translucent white, with a thin frame if `framed`.
+fn draw_backdrop<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
+    plot: &DrawingArea<DB, Shift>,
+    rect: Rect,
+    framed: bool,
+) -> Result<(), FigureError> {
+    let corners = [(rect.x0, rect.y0), (rect.x1, rect.y1)];
+    plot.draw(&Rectangle::new(
+        corners,
+        WHITE.mix(BACKDROP_OPACITY).filled(),
+    ))
+    .map_err(FigureError::Backend)?;
+    if framed {
+        let border = BLACK.mix(0.3).stroke_width(M.thin_line);
+        plot.draw(&Rectangle::new(corners, border))
+            .map_err(FigureError::Backend)?;
+    }
+    Ok(())
+}
+
+/// Width of a rectangle.
+fn width(rect: Rect) -> i32 {
+    rect.x1 - rect.x0
+}
+
+/// Height of a rectangle.
+fn height(rect: Rect) -> i32 {
+    rect.y1 - rect.y0
 }
 
 /// The figure font at `size` pixels in the text colour.

@@ -26,6 +26,12 @@ impl<B> TextBackend<B> {
     }
 }
 
+/// The size in whole pixels of `text` on one line in `font` at `size` pixels per em, as
+/// [`TextBackend`] draws it.
+pub(crate) fn text_size(font: &FontRef<'_>, size: f64, text: &str) -> (u32, u32) {
+    Line::new(font, size, text).size_px()
+}
+
 /// A line of text laid out at the origin: top of the line at y = 0, baseline at the ascent.
 struct Line {
     /// The positioned glyphs.

@@ -3,7 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use figure::{
-    Color, Figure, FigureError, FontError, Panel, Series, SeriesStyle, TITLE_BAND_PX, find_font,
+    Band, BoxKind, Color, Figure, FigureError, FontError, Overlap, Panel, PixelRect, Series,
+    SeriesStyle, TITLE_BAND_PX, VerticalLine, find_font,
 };
 
 // The benchmark's colours: its models' (Okabe–Ito blue, vermillion and bluish green) and the
@@ -272,4 +273,162 @@ fn invalid_range_and_layout_are_errors_and_write_nothing() {
         Err(FigureError::InvalidLayout { .. })
     ));
     assert!(!path.exists());
+}
+
+/// A panel of the falls kind: categories on x, markers, a reference band and a marker line.
+fn categorical_panel() -> Panel {
+    let models = [("MAT156", MAT156_COLOR, 0.0), ("VEXAT", VEXAT_COLOR, 0.5)];
+    let series = models
+        .into_iter()
+        .map(|(name, color, shift)| {
+            let points = (0..4).map(|i| (f64::from(i), 2.0 + shift + 0.3 * f64::from(i)));
+            Series::new(name, points.collect(), SeriesStyle::Markers, color)
+        })
+        .collect();
+    Panel {
+        series,
+        x_categories: ["off", "relaxed", "braced", "reflex"]
+            .map(String::from)
+            .to_vec(),
+        bands: vec![Band {
+            label: "published mean ± SD".into(),
+            y_low: 2.05,
+            y_high: 3.77,
+            color: EXPERIMENT_COLOR,
+        }],
+        vertical_lines: vec![VerticalLine {
+            x: 1.5,
+            label: "onset".into(),
+        }],
+        ..Panel::new("E. Categories", "control", "speed (m/s)")
+    }
+}
+
+#[test]
+fn no_legend_annotation_or_label_covers_data() {
+    let mut figure = sample_figure();
+    figure.panels.push(categorical_panel());
+    let layout = figure.layout().unwrap();
+    assert_eq!(layout.panels.len(), 5);
+    assert_eq!(layout.overlaps(&figure), vec![]);
+    let kinds: Vec<Vec<BoxKind>> = layout
+        .panels
+        .iter()
+        .map(|p| p.boxes.iter().map(|b| b.kind).collect())
+        .collect();
+    assert_eq!(
+        kinds[0],
+        [BoxKind::Legend, BoxKind::Annotations, BoxKind::LineLabel(0)]
+    );
+    assert_eq!(kinds[4], [BoxKind::Legend]);
+    for panel in &layout.panels {
+        for placed in &panel.boxes {
+            let (r, plot) = (placed.rect, panel.plot);
+            assert!(
+                r.left >= plot.left
+                    && r.top >= plot.top
+                    && r.left + r.width <= plot.left + plot.width
+                    && r.top + r.height <= plot.top + plot.height,
+                "{placed:?} inside {plot:?}"
+            );
+        }
+    }
+    // Category i sits at x = i, half a category from each end.
+    assert_eq!(layout.panels[4].x_range, (-0.5, 3.5));
+}
+
+#[test]
+fn the_layout_projects_points_as_documented_and_finds_a_covering_box() {
+    let figure = Figure::new("", 1, vec![force_length_panel()]);
+    let mut layout = figure.layout().unwrap();
+    let panel = &mut layout.panels[0];
+    let (plot, (x0, x1), (y0, y1)) = (panel.plot, panel.x_range, panel.y_range);
+    // The data point at the middle of both ranges is drawn at the middle of the plot.
+    let middle = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let (px, py) = panel.pixel(middle).unwrap();
+    assert!((px - (plot.left + plot.width / 2.0)).abs() < 1e-9);
+    assert!((py - (plot.top + plot.height / 2.0)).abs() < 1e-9);
+    assert_eq!(panel.pixel((f64::NAN, 1.0)), None);
+    // A legend moved over the first experimental marker is reported.
+    let marker = figure.panels[0].series[3].points[0];
+    let (mx, my) = panel.pixel(marker).unwrap();
+    panel.boxes[0].rect = PixelRect {
+        left: mx - 1.0,
+        top: my - 1.0,
+        width: 2.0,
+        height: 2.0,
+    };
+    let overlaps = layout.overlaps(&figure);
+    assert!(
+        overlaps.contains(&Overlap {
+            panel: 0,
+            kind: BoxKind::Legend,
+            series: 3,
+            point: 0
+        }),
+        "{overlaps:?}"
+    );
+}
+
+#[test]
+fn data_filling_the_plot_get_headroom_for_the_legend() {
+    // A zigzag between 0 and 1 over the whole width leaves no free corner.
+    let zigzag = (0..=60).map(|i| (f64::from(i), f64::from(i % 2))).collect();
+    let panel = Panel {
+        series: vec![Series::new(
+            "zigzag",
+            zigzag,
+            SeriesStyle::Line,
+            MAT156_COLOR,
+        )],
+        y_range: Some((0.0, 1.0)),
+        ..Panel::new("full", "x", "y")
+    };
+    let figure = Figure::new("", 1, vec![panel]);
+    let layout = figure.layout().unwrap();
+    let panel = &layout.panels[0];
+    assert_eq!(panel.y_range.0, 0.0);
+    assert!(
+        panel.y_range.1 > 1.0 && panel.y_range.1 <= 2.0,
+        "{:?}",
+        panel.y_range
+    );
+    let top_of_data = panel.pixel((0.0, 1.0)).unwrap().1;
+    let legend = panel.boxes[0].rect;
+    assert!(legend.top + legend.height < top_of_data);
+    assert_eq!(layout.overlaps(&figure), vec![]);
+}
+
+#[test]
+fn a_legend_that_cannot_fit_is_an_error_and_writes_nothing() {
+    let series = (0..60)
+        .map(|i| {
+            let points = vec![(0.0, f64::from(i)), (1.0, f64::from(i))];
+            Series::new(
+                format!("series {i}"),
+                points,
+                SeriesStyle::Line,
+                MAT156_COLOR,
+            )
+        })
+        .collect();
+    let figure = Figure {
+        panel_size_px: (300, 200),
+        ..Figure::new(
+            "",
+            1,
+            vec![Panel {
+                series,
+                ..Panel::new("crowded", "x", "y")
+            }],
+        )
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("crowded.png");
+    let error = figure.save_png(&file).unwrap_err();
+    assert!(
+        matches!(&error, FigureError::Crowded { panel } if panel == "crowded"),
+        "{error}"
+    );
+    assert!(!file.exists());
 }

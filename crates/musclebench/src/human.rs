@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use benchmark::figure_style::model_color;
 use benchmark::runner::write_file;
-use figure::{Color, Figure, Panel, Series, SeriesStyle};
+use figure::{Band, Color, Figure, Panel, Series, SeriesStyle, VerticalLine};
 use human_scene::batch::{ObserverFactory, PlannedRun, run_all_observed};
 use human_scene::metrics::{FallMetrics, Metrics, Peak, SledMetrics};
 use human_scene::{ControlMode, ControlSettings, RunResult, RunSpec};
@@ -215,7 +215,7 @@ pub fn run_human(options: &HumanOptions) -> Result<HumanReport, HumanError> {
         &out.join("summary.json"),
         &serde_json::to_string_pretty(&summary).unwrap_or_default(),
     )?;
-    for (name, figure) in figures(&results) {
+    for (name, figure) in figures(&results, &scenes.pulse_onsets) {
         let file = out.join(format!("{name}.png"));
         figure
             .save_png(&file)
@@ -524,11 +524,14 @@ fn scenes_and_models(results: &[RunResult]) -> (Vec<&str>, Vec<ModelId>) {
 }
 
 /// The plots: head excursion against time per sled scene (a panel per model, a line per
-/// control mode), and the fall impact velocities (a panel per fall scene).
-fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
+/// control mode, the pulse onset marked), and the fall impact speeds (a panel per fall scene
+/// and body part, the control modes as categories, a marker per model, the published mean ±
+/// SD of Choi et al. 2015 as a band).
+fn figures(results: &[RunResult], pulse_onsets: &[(String, f64)]) -> Vec<(String, Figure)> {
     let mut figures = Vec::new();
     let (scenes, models) = scenes_and_models(results);
     for scene in scenes.iter().filter(|s| is_sled(results, s)) {
+        let onset = pulse_onsets.iter().find(|(name, _)| name == scene);
         let panels = models
             .iter()
             .map(|&model| {
@@ -555,6 +558,12 @@ fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
                         control_color(r.control),
                     ));
                 }
+                if let Some((_, onset_s)) = onset {
+                    panel.vertical_lines.push(VerticalLine {
+                        x: *onset_s,
+                        label: "pulse onset".into(),
+                    });
+                }
                 panel
             })
             .collect();
@@ -569,45 +578,62 @@ fn figures(results: &[RunResult]) -> Vec<(String, Figure)> {
     }
     let falls: Vec<&&str> = scenes.iter().filter(|s| !is_sled(results, s)).collect();
     if !falls.is_empty() {
+        let controls: Vec<ControlMode> = ControlMode::ALL
+            .into_iter()
+            .chain(ControlMode::EXTRA)
+            .filter(|c| results.iter().any(|r| r.control == *c))
+            .collect();
         let mut panels = Vec::new();
         for scene in falls {
-            for (what, pick) in [("pelvis", 0usize), ("head", 1), ("hand", 2)] {
+            for (what, mean, sd) in FALL_IMPACT_REFERENCES {
                 let mut panel = Panel::new(
                     format!("{scene}: {what}"),
-                    "control (0 off, 1 relaxed, 2 braced, 3 reflex)",
-                    "vertical impact velocity (m/s)",
+                    "control mode",
+                    "downward speed at first contact (m/s)",
                 );
-                for &model in &models {
+                panel.x_categories = controls.iter().map(|c| c.name().to_string()).collect();
+                panel.bands.push(Band {
+                    label: format!("Choi 2015: {mean} ± {sd} m/s"),
+                    y_low: mean - sd,
+                    y_high: mean + sd,
+                    color: Color::rgb(120, 120, 120),
+                });
+                for (m, &model) in models.iter().enumerate() {
+                    // Side by side within a category, so that equal speeds stay visible.
+                    let dodge = 0.12 * (m as f64 - (models.len() as f64 - 1.0) / 2.0);
                     let points = results
                         .iter()
                         .filter(|r| r.scene == **scene && r.model == model)
                         .filter_map(|r| {
-                            let Metrics::Fall(m) = &r.metrics else {
+                            let Metrics::Fall(f) = &r.metrics else {
                                 return None;
                             };
-                            let v = [
-                                m.pelvis_impact_velocity_m_per_s,
-                                m.head_impact_velocity_m_per_s,
-                                m.hand_impact_velocity_m_per_s,
-                            ][pick]?;
-                            let x = ControlMode::ALL.iter().position(|c| *c == r.control)?;
-                            Some((x as f64, -v))
+                            let v = match what {
+                                "pelvis" => f.pelvis_impact_velocity_m_per_s,
+                                "head" => f.head_impact_velocity_m_per_s,
+                                _ => f.hand_impact_velocity_m_per_s,
+                            }?;
+                            let x = controls.iter().position(|c| *c == r.control)?;
+                            Some((x as f64 + dodge, v.abs()))
                         })
                         .collect();
                     panel.series.push(Series::new(
                         model.name(),
                         points,
-                        SeriesStyle::LineWithMarkers,
+                        SeriesStyle::Markers,
                         model_color(model),
                     ));
                 }
-                panel.x_range = Some((-0.5, 3.5));
                 panels.push(panel);
             }
         }
         figures.push((
             "fall_impact_velocities".to_string(),
-            Figure::new("Falls: downward velocity at first contact", 3, panels),
+            Figure::new(
+                "Falls: downward speed at first contact, against real falls",
+                FALL_IMPACT_REFERENCES.len(),
+                panels,
+            ),
         ));
     }
     figures

@@ -63,11 +63,16 @@ fn the_smoke_run_writes_summary_report_figures_and_trial_csvs() {
     ] {
         assert!(report.contains(heading), "report lacks {heading}");
     }
+    // Every figure of the smoke trials: one that would have a box over its data is not
+    // written (`figure::FigureError::Crowded`).
     for figure in [
         "force_length/fig3.png",
         "force_velocity/fig4.png",
         "active_lengthening/figC10_27mmps.png",
+        "active_lengthening/fig6_injury.png",
+        "active_lengthening/fig6_injury_time.png",
         "impedance/fig8_1p6mm_90hz.png",
+        "impedance/fig9_stiffness_damping.png",
     ] {
         let bytes = std::fs::read(dir.path().join("one").join(figure)).unwrap();
         assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{figure} is not a PNG");

@@ -52,14 +52,14 @@ fn time_panel(
     if let Some(panel) = panel {
         for (k, trace) in panel.ramps.iter().enumerate() {
             p.series.push(Series::new(
-                if k == 0 { "HL2002 data" } else { "" },
+                format!("HL2002 {:.0} mm", STRETCHES_MM[k]),
                 points(&trace.time_s, &trace.force_n, 1.0),
                 SeriesStyle::Line,
                 lighter(EXPERIMENT_COLOR, STRETCH_SHADES[k] + 0.2),
             ));
         }
         p.series.push(Series::new(
-            "",
+            "HL2002 passive",
             points(&panel.passive_ramp.time_s, &panel.passive_ramp.force_n, 1.0),
             SeriesStyle::Dashed,
             lighter(EXPERIMENT_COLOR, 0.5),
@@ -124,7 +124,7 @@ fn force_length_panel(
         for (k, curve) in curves.iter().enumerate() {
             // Markers: the noisy length samples reverse direction between samples.
             p.series.push(Series::new(
-                if k == 0 { "HL2002 data" } else { "" },
+                format!("HL2002 {:.0} mm", STRETCHES_MM[k]),
                 curve.clone(),
                 SeriesStyle::Markers,
                 lighter(EXPERIMENT_COLOR, STRETCH_SHADES[k] + 0.2),

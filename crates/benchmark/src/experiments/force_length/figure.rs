@@ -147,7 +147,7 @@ fn time_panel(model: &ModelForceLength, color: Color) -> Panel {
         "force (f_o)",
     );
     panel.y_range = Some(FORCE_RANGE);
-    for trace in &model.optimum_traces {
+    for (i, trace) in model.optimum_traces.iter().enumerate() {
         let (label, style) = match trace.kind {
             TrialKind::Maximal => ("maximal", SeriesStyle::Line),
             _ => ("sub-maximal", SeriesStyle::Dashed),
@@ -156,12 +156,15 @@ fn time_panel(model: &ModelForceLength, color: Color) -> Panel {
             .series
             .push(Series::new(label, trace.force_fo.clone(), style, color));
         panel.series.push(Series::new(
-            "",
+            if i == 0 {
+                "samples at 0.25 T, 0.95 T"
+            } else {
+                ""
+            },
             trace.markers.clone(),
             SeriesStyle::Markers,
             EXPERIMENT_COLOR,
         ));
     }
-    panel.annotations = vec!["markers: 0.25 T, 0.95 T".to_string()];
     panel
 }

@@ -79,7 +79,7 @@ fn force_velocity_panel(
     }
     if let Some(fits) = joyce_rack {
         panel.series.push(Series::new(
-            "",
+            "JR1969 4/s Hill fit",
             hill_points(
                 &fits.rate_4,
                 JOYCE_RACK_VMAX_MM_PER_S,
@@ -101,9 +101,17 @@ fn force_velocity_panel(
             color,
         ));
     }
-    for fit in [&model.hill_max, &model.hill_submax].into_iter().flatten() {
+    for (i, fit) in [&model.hill_max, &model.hill_submax]
+        .into_iter()
+        .flatten()
+        .enumerate()
+    {
         panel.series.push(Series::new(
-            "",
+            if i == 0 {
+                format!("{} Hill fits", model.model)
+            } else {
+                String::new()
+            },
             hill_points(&fit.curve, 1.0, 1.0),
             SeriesStyle::Dashed,
             color,
