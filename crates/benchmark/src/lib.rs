@@ -45,6 +45,7 @@ pub mod error;
 pub mod experiment;
 pub mod experiments;
 pub mod figure_style;
+pub mod numbers;
 pub mod profile;
 pub mod runner;
 pub mod trial;

@@ -19,6 +19,7 @@ use crate::error::BenchmarkError;
 use crate::experiment::{
     EvaluationContext, Experiment, ModelRuns, PAPER_MODELS, Scope, TrialResult,
 };
+use crate::numbers::without_negative_zeros;
 use crate::profile::ModelProfile;
 use crate::trial::{ObserverFactory, ProjectPaths, TrialRecord, TrialSpec, run_trial_observed};
 
@@ -181,11 +182,11 @@ pub fn run_benchmark_observed(
         })?;
     write_file(&summary_file, &text)?;
     let report_file = options.out_dir.join("report.md");
-    let report = format!(
+    let report = without_negative_zeros(&format!(
         "{}{}{report}",
         report_header(options),
         summary_section(&report, &failed)
-    );
+    ));
     write_file(&report_file, &report)?;
     files.push(summary_file);
     files.push(report_file);

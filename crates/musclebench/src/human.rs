@@ -660,14 +660,7 @@ fn sled_of(r: Option<&RunResult>) -> Option<&SledMetrics> {
 /// `v` to `digits` decimals, without the sign of a value that rounds to zero (`-0.000` is
 /// `0.000`); `–` when not finite.
 fn fmt(v: f64, digits: usize) -> String {
-    if !v.is_finite() {
-        return "–".to_string();
-    }
-    let text = format!("{v:.digits$}");
-    match text.strip_prefix('-') {
-        Some(unsigned) if unsigned.chars().all(|c| c == '0' || c == '.') => unsigned.to_string(),
-        _ => text,
-    }
+    benchmark::numbers::fixed(v, digits)
 }
 
 fn fmt_option(v: Option<f64>, digits: usize) -> String {
@@ -1217,5 +1210,5 @@ pub fn report(
              slower, 1 g pulse.\n"
         );
     }
-    md
+    benchmark::numbers::without_negative_zeros(&md)
 }

@@ -39,8 +39,7 @@ pub fn warning_line(run: &str, muscle: &str, v: &ValidityRecord) -> String {
 /// steps carries rounding noise in its last digits: 0.14329999999999998 prints 0.1433).
 fn microseconds(t_s: f64) -> String {
     let text = format!("{t_s:.6}");
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    if text == "-0" { "0" } else { text }.to_string()
+    benchmark::numbers::without_negative_zeros(text.trim_end_matches('0').trim_end_matches('.'))
 }
 
 #[cfg(test)]

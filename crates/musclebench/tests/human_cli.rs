@@ -1,6 +1,8 @@
 //! `musclebench human` end to end on one sled run and one fall: summary.json with the
 //! issue's keys, report.md, the plots and the CSVs; bad arguments are errors.
 
+#[path = "support/report_text.rs"]
+mod report_text;
 mod support;
 use support::{musclebench, musclebench_status};
 
@@ -52,6 +54,7 @@ fn one_sled_and_one_fall_write_summary_report_plots_and_csvs() {
     assert!(fall["time_to_pelvis_contact_s"].as_f64().unwrap() > 0.3);
     assert!(summary["control_settings"]["relaxed_excitation"].as_f64() == Some(0.02));
     let report = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert_eq!(report_text::signed_zeros(&report), Vec::<String>::new());
     assert!(report.contains("## sled_2g5") && report.contains("## fall_sideways"));
     // The summary comes first, with the verdict the numbers give against the stated criterion.
     let summary_at = report.find("## Summary").expect("a summary");

@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+#[path = "support/report_text.rs"]
+mod report_text;
 mod support;
 use support::musclebench;
 
@@ -55,6 +57,7 @@ fn the_smoke_run_writes_summary_report_figures_and_trial_csvs() {
         "MAT_156 never reaches rupture: {rupture}"
     );
     let report = std::fs::read_to_string(dir.path().join("one/report.md")).unwrap();
+    assert_eq!(report_text::signed_zeros(&report), Vec::<String>::new());
     for heading in [
         "## Force-length",
         "## Force-velocity",
