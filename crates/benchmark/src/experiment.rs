@@ -65,6 +65,31 @@ pub struct ExperimentOutcome {
     pub figures: Vec<PathBuf>,
     /// Comparisons that were skipped, each with its reason.
     pub skipped: Vec<String>,
+    /// The numbers the paper prints (or its reference data give) beside ours, for the
+    /// report's summary of the largest differences.
+    pub paper_comparisons: Vec<PaperComparison>,
+}
+
+/// A number the paper prints and ours for the same quantity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperComparison {
+    /// What is compared, with its unit (`"K at 90 Hz (N/mm)"`).
+    pub quantity: String,
+    /// The model (`mat156`, ...), or what else gives the number (`data`).
+    pub model: String,
+    /// The paper's value.
+    pub paper: f64,
+    /// Ours.
+    pub ours: f64,
+    /// Why they differ, where the report explains it (may be empty).
+    pub note: String,
+}
+
+impl PaperComparison {
+    /// `(ours − paper) / |paper|`; infinite for a paper value of zero.
+    pub fn relative(&self) -> f64 {
+        (self.ours - self.paper) / self.paper.abs()
+    }
 }
 
 /// Where an experiment finds its inputs and puts its outputs.

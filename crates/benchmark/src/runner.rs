@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use crate::data::DataLocation;
 use crate::error::BenchmarkError;
 use crate::experiment::{
-    EvaluationContext, Experiment, ModelRuns, PAPER_MODELS, Scope, TrialResult,
+    EvaluationContext, Experiment, ModelRuns, PAPER_MODELS, PaperComparison, Scope, TrialResult,
 };
 use crate::numbers::without_negative_zeros;
 use crate::profile::ModelProfile;
@@ -106,6 +106,7 @@ pub fn run_benchmark_observed(
     let mut failed = Vec::new();
     let mut summary = serde_json::Map::new();
     let mut report = String::new();
+    let mut comparisons: Vec<(String, PaperComparison)> = Vec::new();
     let mut outcomes = outcomes.into_iter();
     let mut plan = plan.into_iter().peekable();
     for (e, experiment) in experiments.iter().enumerate() {
@@ -163,6 +164,13 @@ pub fn run_benchmark_observed(
         );
         report.push_str(&outcome.report_markdown);
         report.push('\n');
+        let title = section_title(&outcome.report_markdown).unwrap_or(experiment.key());
+        comparisons.extend(
+            outcome
+                .paper_comparisons
+                .into_iter()
+                .map(|c| (title.to_string(), c)),
+        );
         files.extend(outcome.figures);
         skipped.extend(outcome.skipped);
     }
@@ -183,9 +191,10 @@ pub fn run_benchmark_observed(
     write_file(&summary_file, &text)?;
     let report_file = options.out_dir.join("report.md");
     let report = without_negative_zeros(&format!(
-        "{}{}{report}",
+        "{}{}{}{report}",
         report_header(options),
-        summary_section(&report, &failed)
+        summary_section(&report, &failed),
+        differences_section(&comparisons)
     ));
     write_file(&report_file, &report)?;
     files.push(summary_file);
@@ -304,6 +313,68 @@ fn summary_section(sections: &str, failed: &[FailedTrial]) -> String {
         text.push('\n');
     }
     text
+}
+
+/// How many of the largest differences the summary lists.
+const LARGEST_DIFFERENCES: usize = 5;
+
+/// The title of a report section: its first `## ` heading.
+fn section_title(markdown: &str) -> Option<&str> {
+    markdown
+        .lines()
+        .find_map(|line| line.strip_prefix("## "))
+        .map(str::trim)
+}
+
+/// The end of the summary: how close the numbers the paper prints are, and the largest
+/// relative differences.
+fn differences_section(comparisons: &[(String, PaperComparison)]) -> String {
+    let finite: Vec<&(String, PaperComparison)> = comparisons
+        .iter()
+        .filter(|(_, c)| c.relative().is_finite())
+        .collect();
+    if finite.is_empty() {
+        return String::new();
+    }
+    let within = |fraction: f64| {
+        finite
+            .iter()
+            .filter(|(_, c)| c.relative().abs() <= fraction)
+            .count()
+    };
+    let mut text = format!(
+        "Against the numbers the paper prints: {} compared, {} within 1 %, {} within 10 %. \
+         The largest relative differences:\n\n\
+         | experiment | quantity | model | paper | ours | relative | why |\n|---|---|---|---|---|---|---|\n",
+        finite.len(),
+        within(0.01),
+        within(0.10)
+    );
+    let mut sorted = finite;
+    sorted.sort_by(|a, b| b.1.relative().abs().total_cmp(&a.1.relative().abs()));
+    for (section, c) in sorted.into_iter().take(LARGEST_DIFFERENCES) {
+        text.push_str(&format!(
+            "| {section} | {} | {} | {} | {} | {:+.1} % | {} |\n",
+            c.quantity,
+            c.model,
+            significant(c.paper),
+            significant(c.ours),
+            100.0 * c.relative(),
+            if c.note.is_empty() { "—" } else { &c.note }
+        ));
+    }
+    text.push('\n');
+    text
+}
+
+/// `v` with four significant digits.
+fn significant(v: f64) -> String {
+    let digits = if v == 0.0 {
+        0
+    } else {
+        (3 - v.abs().log10().floor() as i32).max(0) as usize
+    };
+    format!("{v:.digits$}")
 }
 
 /// The report's section of an experiment some of whose trials failed: not evaluated, and why.
@@ -442,6 +513,59 @@ pub fn write_file(file: &Path, text: &str) -> Result<(), BenchmarkError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn comparison(quantity: &str, paper: f64, ours: f64) -> (String, PaperComparison) {
+        (
+            "Impedance".to_string(),
+            PaperComparison {
+                quantity: quantity.to_string(),
+                model: "vexat".to_string(),
+                paper,
+                ours,
+                note: String::new(),
+            },
+        )
+    }
+
+    #[test]
+    fn the_largest_differences_come_first_with_the_counts_within_1_and_10_percent() {
+        let comparisons = [
+            comparison("a", 1.0, 1.005),
+            comparison("b", 2.0, 1.0),
+            comparison("c", -4.0, -4.2),
+            comparison("zero in the paper", 0.0, 1.0),
+            comparison("d", 10.0, 10.0),
+            comparison("e", 1.0, 1.3),
+            comparison("f", 1.0, 0.8),
+            comparison("g", 1.0, 1.02),
+        ];
+        let text = differences_section(&comparisons);
+        assert!(
+            text.starts_with(
+                "Against the numbers the paper prints: 7 compared, 2 within 1 %, 4 within 10 %."
+            ),
+            "{text}"
+        );
+        let rows: Vec<&str> = text
+            .lines()
+            .filter(|l| l.starts_with("| Impedance"))
+            .collect();
+        assert_eq!(rows.len(), LARGEST_DIFFERENCES);
+        assert_eq!(
+            rows[0],
+            "| Impedance | b | vexat | 2.000 | 1.000 | -50.0 % | — |"
+        );
+        assert_eq!(
+            rows[1],
+            "| Impedance | e | vexat | 1.000 | 1.300 | +30.0 % | — |"
+        );
+        assert!(
+            rows[3].contains("| c | vexat | -4.000 | -4.200 | -5.0 % |"),
+            "{}",
+            rows[3]
+        );
+        assert!(differences_section(&[]).is_empty());
+    }
 
     const SECTIONS: &str = "## Force-length (§1)\n\ntext\n\n### The paper's qualitative claims\n\n\
         | claim | ours | verdict |\n|---|---|---|\n\

@@ -113,13 +113,16 @@ impl Experiment for ActiveLengthening {
         );
         outcome.skipped.extend(drawn.skipped);
         outcome.figures = drawn.written;
-        outcome.report_markdown = report::section(&report::ReportInput {
+        let input = report::ReportInput {
             models: &models,
             experimental: experimental.as_ref().map(|e| &e.metrics),
             scope: context.scope,
             figures: &outcome.figures,
             out_dir: context.out_dir,
-        });
+        };
+        let comparisons = report::paper_comparisons(&input);
+        outcome.report_markdown = report::section(&input);
+        outcome.paper_comparisons = comparisons;
         Ok(outcome)
     }
 }

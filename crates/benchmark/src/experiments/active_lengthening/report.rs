@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::experiment::Scope;
+use crate::experiment::{PaperComparison, Scope};
 
 use super::data::InjuryThresholds;
 use super::metrics::{ExperimentalMetrics, InjuryMetrics, ModelMetrics};
@@ -118,6 +118,42 @@ fn intro(input: &ReportInput<'_>) -> String {
     s
 }
 
+/// The §4.2 reference values of one speed (index `s_i`): `(quantity, from the data, paper)`.
+fn experimental_rows(e: &ExperimentalMetrics, s_i: usize) -> Vec<(String, f64, f64)> {
+    let mut rows: Vec<(String, f64, f64)> = STRETCHES_MM
+        .iter()
+        .enumerate()
+        .map(|(k, mm)| {
+            (
+                format!("{mm:.0} mm stretch: peak"),
+                e.ramp_peak_n[k],
+                PAPER_RAMP_PEAK_N[s_i][k],
+            )
+        })
+        .collect();
+    rows.push((
+        "isometric at 0 mm: max".into(),
+        e.isometric_0mm_max_n,
+        PAPER_ISOMETRIC_0MM_N[s_i],
+    ));
+    rows.push((
+        "isometric at +9 mm: max".into(),
+        e.isometric_9mm_max_n,
+        PAPER_ISOMETRIC_9MM_N[s_i],
+    ));
+    rows.push((
+        "passive 9 mm ramp: peak".into(),
+        e.passive_peak_n,
+        PAPER_PASSIVE_PEAK_N[s_i],
+    ));
+    rows.push((
+        "9 mm stretch: final force".into(),
+        e.final_force_9mm_n,
+        PAPER_FINAL_9MM_N[s_i],
+    ));
+    rows
+}
+
 fn experimental_table(input: &ReportInput<'_>) -> String {
     let mut s = String::from("### Experimental reference values (paper_results.md §4.2)\n\n");
     let Some(exp) = input.experimental else {
@@ -129,38 +165,7 @@ fn experimental_table(input: &ReportInput<'_>) -> String {
          | quantity | speed | from the data (N) | paper (N) | difference (N, %) |\n|---|---|---|---|---|\n",
     );
     for (s_i, speed) in Speed::ALL.iter().enumerate() {
-        let e = &exp[s_i];
-        let mut rows: Vec<(String, f64, f64)> = STRETCHES_MM
-            .iter()
-            .enumerate()
-            .map(|(k, mm)| {
-                (
-                    format!("{mm:.0} mm stretch: peak"),
-                    e.ramp_peak_n[k],
-                    PAPER_RAMP_PEAK_N[s_i][k],
-                )
-            })
-            .collect();
-        rows.push((
-            "isometric at 0 mm: max".into(),
-            e.isometric_0mm_max_n,
-            PAPER_ISOMETRIC_0MM_N[s_i],
-        ));
-        rows.push((
-            "isometric at +9 mm: max".into(),
-            e.isometric_9mm_max_n,
-            PAPER_ISOMETRIC_9MM_N[s_i],
-        ));
-        rows.push((
-            "passive 9 mm ramp: peak".into(),
-            e.passive_peak_n,
-            PAPER_PASSIVE_PEAK_N[s_i],
-        ));
-        rows.push((
-            "9 mm stretch: final force".into(),
-            e.final_force_9mm_n,
-            PAPER_FINAL_9MM_N[s_i],
-        ));
+        let rows = experimental_rows(&exp[s_i], s_i);
         for (what, ours, paper) in rows {
             let _ = writeln!(
                 s,
@@ -364,6 +369,79 @@ fn length_or_never(length: f64) -> String {
     }
 }
 
+/// The numbers the paper prints beside ours: the §4.2 experimental reference values (from
+/// the data), VEXAT's §6.2 targets and MAT_156's threshold crossings (§6 item 26).
+pub fn paper_comparisons(input: &ReportInput<'_>) -> Vec<PaperComparison> {
+    let mut comparisons = Vec::new();
+    let mut push = |quantity: String, model: &str, paper: f64, ours: Option<f64>| {
+        if let Some(ours) = ours.filter(|v| v.is_finite()) {
+            comparisons.push(PaperComparison {
+                quantity,
+                model: model.to_string(),
+                paper,
+                ours,
+                note: String::new(),
+            });
+        }
+    };
+    for (s_i, speed) in Speed::ALL.iter().enumerate() {
+        let Some(e) = input.experimental.map(|exp| &exp[s_i]) else {
+            break;
+        };
+        for (what, ours, paper) in experimental_rows(e, s_i) {
+            let quantity = format!("{what} at {} mm/s (N)", speed.nominal_mm_per_s());
+            push(quantity, "data", paper, Some(ours));
+        }
+    }
+    if let Some(v) = model(input, "vexat") {
+        for (what, target, ours) in vexat_targets(v) {
+            push(what.to_string(), "vexat", target, ours);
+        }
+    }
+    if let Some(m) = model(input, "mat156") {
+        for (s_i, speed) in Speed::ALL.iter().enumerate() {
+            for (i, (name, target)) in ["mild", "major"]
+                .iter()
+                .zip(TARGET_MAT156_CROSSINGS_NORM)
+                .enumerate()
+            {
+                let ours = m.injury[s_i]
+                    .as_ref()
+                    .and_then(|inj| inj.crossings[i])
+                    .map(|c| c.length_norm);
+                let quantity = format!(
+                    "52 mm at {} mm/s, {name} crossing (l/l_o)",
+                    speed.nominal_mm_per_s()
+                );
+                push(quantity, "mat156", target, ours);
+            }
+        }
+    }
+    comparisons
+}
+
+/// The VEXAT targets of protocols.md §6.2 (9 mm at 9 mm/s): `(target, value, ours)`.
+fn vexat_targets(v: &ModelMetrics) -> [(&'static str, f64, Option<f64>); 3] {
+    let r = v.ramps[1][0].as_ref(); // 9 mm/s, 9 mm
+    [
+        (
+            "VEXAT 9 mm at 9 mm/s, maximum (N)",
+            TARGET_VEXAT_MAXIMUM_N,
+            r.map(|r| r.peak_force_n),
+        ),
+        (
+            "VEXAT 9 mm at 9 mm/s, f(t_e) at the sample nearest t_e = 3.38 s (N)",
+            TARGET_VEXAT_END_OF_RAMP_N,
+            r.map(|r| r.end_of_ramp_force_n),
+        ),
+        (
+            "VEXAT 9 mm at 9 mm/s, force at t_e − 0.01 s = 3.37 s, the titin-fit instant of §3.7 (N)",
+            TARGET_VEXAT_END_OF_RAMP_N,
+            r.map(|r| r.force_before_ramp_end_n),
+        ),
+    ]
+}
+
 fn independent_table(input: &ReportInput<'_>) -> String {
     let mut s = String::from(
         "### Independent targets (protocols.md §6.2, §6 item 26)\n\n\
@@ -371,24 +449,7 @@ fn independent_table(input: &ReportInput<'_>) -> String {
     );
     let medium = 1; // 9 mm/s
     if let Some(v) = model(input, "vexat") {
-        let r = v.ramps[medium][0].as_ref();
-        for (what, target, ours) in [
-            (
-                "VEXAT 9 mm at 9 mm/s, maximum (N)",
-                TARGET_VEXAT_MAXIMUM_N,
-                r.map(|r| r.peak_force_n),
-            ),
-            (
-                "VEXAT 9 mm at 9 mm/s, f(t_e) at the sample nearest t_e = 3.38 s (N)",
-                TARGET_VEXAT_END_OF_RAMP_N,
-                r.map(|r| r.end_of_ramp_force_n),
-            ),
-            (
-                "VEXAT 9 mm at 9 mm/s, force at t_e − 0.01 s = 3.37 s, the titin-fit instant of §3.7 (N)",
-                TARGET_VEXAT_END_OF_RAMP_N,
-                r.map(|r| r.force_before_ramp_end_n),
-            ),
-        ] {
+        for (what, target, ours) in vexat_targets(v) {
             let ok = ours.map(|o| (o - target).abs() <= 0.005 * target);
             let _ = writeln!(
                 s,

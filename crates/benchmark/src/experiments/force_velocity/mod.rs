@@ -112,13 +112,15 @@ impl Experiment for ForceVelocity {
                     None
                 }
             };
-        outcome.report_markdown = report::markdown(&report::ReportInputs {
+        let inputs = report::ReportInputs {
             models: &models,
             data: data.as_ref(),
             joyce_rack: joyce_rack.as_ref(),
             scope: context.scope,
             figure: figure_link.as_deref(),
-        });
+        };
+        outcome.paper_comparisons = report::paper_comparisons(&inputs);
+        outcome.report_markdown = report::markdown(&inputs);
         Ok(outcome)
     }
 }

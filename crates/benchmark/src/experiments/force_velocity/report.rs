@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use crate::experiment::Scope;
+use crate::experiment::{PaperComparison, Scope};
 
 use super::analysis::JoyceRackFits;
 use super::results::ModelResults;
@@ -133,6 +133,55 @@ pub fn markdown(inputs: &ReportInputs<'_>) -> String {
         let _ = writeln!(text, "![Force-velocity, paper Fig 4 style]({figure})\n");
     }
     text
+}
+
+/// Why the sub-maximal isometric force is below the paper's 0.22 `f_o`.
+const SUBMAX_LEVEL_NOTE: &str = "the level is Joyce & Rack's force ratio 0.2156, applied where \
+                                 f_L < 1 (ambiguity 6)";
+
+/// The numbers the paper prints beside ours: the sub-maximal `v_max` fraction (EHTM, VEXAT;
+/// MAT_156's "unaffected" has no number), the sub-maximal isometric force it aims at, and
+/// VEXAT's CE length at `l_R*`.
+pub fn paper_comparisons(inputs: &ReportInputs<'_>) -> Vec<PaperComparison> {
+    let mut comparisons = Vec::new();
+    let mut push = |quantity: &str, model: &str, paper: Option<f64>, ours: Option<f64>, note| {
+        if let (Some(paper), Some(ours)) = (paper, ours.filter(|v| v.is_finite())) {
+            comparisons.push(PaperComparison {
+                quantity: quantity.to_string(),
+                model: model.to_string(),
+                paper,
+                ours,
+                note: String::from(note),
+            });
+        }
+    };
+    for model in inputs.models {
+        let name = model.model.name();
+        push(
+            "sub-maximal v_max (v_max)",
+            name,
+            lookup(&PAPER_SUBMAX_VMAX, name).flatten(),
+            model.submax_vmax_fraction(),
+            "",
+        );
+        push(
+            "sub-maximal isometric force (f_o)",
+            name,
+            Some(PAPER_SUBMAX_ISOMETRIC_FO),
+            Some(model.isometric_force_submax_fo),
+            SUBMAX_LEVEL_NOTE,
+        );
+        if name == "vexat" {
+            push(
+                "CE length at l_R*, fully active (l_o)",
+                name,
+                Some(PAPER_REFERENCE_CE_LENGTH_NORM),
+                model.ce_length_isometric_max_norm,
+                "",
+            );
+        }
+    }
+    comparisons
 }
 
 fn vmax_table(text: &mut String, inputs: &ReportInputs<'_>) {

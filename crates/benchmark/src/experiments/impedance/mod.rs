@@ -150,6 +150,7 @@ impl Experiment for Impedance {
         if no_trials.is_none() {
             self.write_figures(&models, kirsch.as_ref(), context, &mut outcome);
         }
+        outcome.paper_comparisons = report::paper_comparisons(&models);
         outcome.report_markdown = report_section(&ReportInputs {
             models: &models,
             kirsch: kirsch.as_ref(),

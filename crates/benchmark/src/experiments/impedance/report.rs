@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::analysis::impedance::{
     KIRSCH_DAMPING_N_S_PER_MM, KIRSCH_STIFFNESS_N_PER_MM, ReferenceLine,
 };
-use crate::experiment::{PAPER_MODELS, Scope};
+use crate::experiment::{PAPER_MODELS, PaperComparison, Scope};
 
 use super::analysis::{Fig3Metrics, ModelAnalysis};
 use super::data::{KirschData, least_squares_line};
@@ -301,6 +301,36 @@ fn comparison_cells(number: &PaperNumber, paper: f64, ours: Option<f64>) -> [Str
             format!("{} %", cell(relative, 1)),
         ],
     }
+}
+
+/// The paper's impedance numbers (`paper_results.md` §5.1–5.3) beside ours, for every model
+/// that ran and every number it has.
+pub fn paper_comparisons(models: &[ModelAnalysis]) -> Vec<PaperComparison> {
+    let mut comparisons = Vec::new();
+    for number in paper_numbers() {
+        for (paper_index, name) in PAPER_MODELS.iter().enumerate() {
+            let ours = models
+                .iter()
+                .find(|m| m.model == *name)
+                .and_then(|m| (number.ours)(m))
+                .filter(|v| v.is_finite());
+            if let Some(ours) = ours {
+                let unit = match number.unit {
+                    Unit::Percent => " (fraction)".to_string(),
+                    Unit::Hertz => " (Hz)".to_string(),
+                    Unit::Plain(unit, _) => format!(" ({unit})"),
+                };
+                comparisons.push(PaperComparison {
+                    quantity: format!("{}{unit}", number.quantity),
+                    model: (*name).to_string(),
+                    paper: number.paper[paper_index],
+                    ours,
+                    note: String::new(),
+                });
+            }
+        }
+    }
+    comparisons
 }
 
 fn paper_comparison(text: &mut String, models: &[ModelAnalysis]) {
