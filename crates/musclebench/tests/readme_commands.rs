@@ -38,7 +38,10 @@
 //! 6.6 s with `--all-features` (`scene --record` then writes its recording).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+#[path = "support/process.rs"]
+mod process;
 
 /// The number of fenced `sh` blocks naming `musclebench` in the README when this test was
 /// written (`run`, `simulate`, `scene`, `moment-arms`, `human`): fewer means one was lost.
@@ -342,18 +345,7 @@ fn without(args: &[String], flag: &str, takes_value: bool) -> Vec<String> {
 
 /// Runs the built binary with `args` from the workspace root; a panic (exit 70) fails at once.
 fn musclebench(args: &[String]) -> Output {
-    let output = Command::new(env!("CARGO_BIN_EXE_musclebench"))
-        .args(args)
-        .current_dir(workspace_root())
-        .output()
-        .expect("the binary runs");
-    assert_ne!(
-        output.status.code(),
-        Some(70),
-        "musclebench {args:?} panicked: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    output
+    process::musclebench_output(&workspace_root(), args)
 }
 
 /// Runs `args` and asserts that they succeed.

@@ -1,6 +1,7 @@
 //! What the command-line tests share.
 
-use std::process::Command;
+mod process;
+pub use process::musclebench_output;
 
 /// Runs the `musclebench` binary with `args`: whether it succeeded, its stdout and its stderr.
 pub fn musclebench(args: &[&str]) -> (bool, String, String) {
@@ -11,16 +12,7 @@ pub fn musclebench(args: &[&str]) -> (bool, String, String) {
 /// Runs the `musclebench` binary with `args`: its exit code (`None` when a signal ended it),
 /// its stdout and its stderr.
 pub fn musclebench_status(args: &[&str]) -> (Option<i32>, String, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_musclebench"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    assert_ne!(
-        output.status.code(),
-        Some(70),
-        "musclebench {args:?} panicked: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    let output = musclebench_output(std::path::Path::new("."), args);
     (
         output.status.code(),
         String::from_utf8_lossy(&output.stdout).into_owned(),

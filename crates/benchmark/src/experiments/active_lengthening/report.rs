@@ -400,15 +400,7 @@ pub fn paper_comparisons(input: &ReportInput<'_>) -> Vec<PaperComparison> {
     }
     if let Some(m) = model(input, "mat156") {
         for (s_i, speed) in Speed::ALL.iter().enumerate() {
-            for (i, (name, target)) in ["mild", "major"]
-                .iter()
-                .zip(TARGET_MAT156_CROSSINGS_NORM)
-                .enumerate()
-            {
-                let ours = m.injury[s_i]
-                    .as_ref()
-                    .and_then(|inj| inj.crossings[i])
-                    .map(|c| c.length_norm);
+            for (name, target, ours) in mat156_crossings(m, s_i) {
                 let quantity = format!(
                     "52 mm at {} mm/s, {name} crossing (l/l_o)",
                     speed.nominal_mm_per_s()
@@ -418,6 +410,19 @@ pub fn paper_comparisons(input: &ReportInput<'_>) -> Vec<PaperComparison> {
         }
     }
     comparisons
+}
+
+/// MAT_156's mild and major threshold crossings at the speed of index `s_i` against §6 item
+/// 26's lengths: `(threshold, target, ours)`.
+fn mat156_crossings(m: &ModelMetrics, s_i: usize) -> [(&'static str, f64, Option<f64>); 2] {
+    let ours = |i: usize| {
+        m.injury[s_i]
+            .as_ref()
+            .and_then(|inj| inj.crossings[i])
+            .map(|c| c.length_norm)
+    };
+    let [mild, major] = TARGET_MAT156_CROSSINGS_NORM;
+    [("mild", mild, ours(0)), ("major", major, ours(1))]
 }
 
 /// The VEXAT targets of protocols.md §6.2 (9 mm at 9 mm/s): `(target, value, ours)`.
@@ -497,15 +502,7 @@ fn independent_table(input: &ReportInput<'_>) -> String {
     }
     if let Some(m) = model(input, "mat156") {
         for (s_i, speed) in Speed::ALL.iter().enumerate() {
-            for (i, (name, target)) in ["mild", "major"]
-                .iter()
-                .zip(TARGET_MAT156_CROSSINGS_NORM)
-                .enumerate()
-            {
-                let ours = m.injury[s_i]
-                    .as_ref()
-                    .and_then(|inj| inj.crossings[i])
-                    .map(|c| c.length_norm);
+            for (name, target, ours) in mat156_crossings(m, s_i) {
                 let _ = writeln!(
                     s,
                     "| mat156 52 mm at {} mm/s, {name} crossing (l/l_o) | about {target:.2} | {} | {} | {} |",
