@@ -6,7 +6,7 @@ use ab_glyph::FontRef;
 
 use crate::geometry::Bounds;
 use crate::legend::{self, Arrangement, LegendSpacing};
-use crate::metrics::M;
+use crate::metrics::{M, count, px};
 use crate::placement::{self, Boxes, Placement, Rect, Spacing};
 use crate::raster::SUPERSAMPLING;
 use crate::text::text_size;
@@ -389,16 +389,6 @@ impl FigureLayout {
         }
         found
     }
-}
-
-/// A pixel length as a coordinate.
-fn px(length: u32) -> i32 {
-    i32::try_from(length).unwrap_or(i32::MAX)
-}
-
-/// A count as a pixel multiplier.
-fn count(n: usize) -> i32 {
-    i32::try_from(n).unwrap_or(i32::MAX)
 }
 
 #[cfg(test)]

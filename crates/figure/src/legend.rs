@@ -1,6 +1,7 @@
 //! A panel's legend: its entries (labelled series, bands and vertical lines) and their
 //! arrangement in one or more columns.
 
+use crate::metrics::count;
 use crate::{Color, Panel, SeriesStyle};
 
 /// How a legend entry's sample is drawn.
@@ -121,11 +122,6 @@ impl Arrangement {
     pub(crate) fn text_offset(&self) -> i32 {
         self.spacing.sample_width + self.spacing.padding
     }
-}
-
-/// A count as a pixel multiplier.
-fn count(n: usize) -> i32 {
-    i32::try_from(n).unwrap_or(i32::MAX)
 }
 
 #[cfg(test)]

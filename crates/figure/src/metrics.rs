@@ -91,3 +91,13 @@ const OUTPUT: Metrics = Metrics {
 
 /// The sizes drawn.
 pub(crate) const M: Metrics = OUTPUT.scaled(SUPERSAMPLING);
+
+/// A pixel length as a coordinate (saturating).
+pub(crate) fn px(length: u32) -> i32 {
+    i32::try_from(length).unwrap_or(i32::MAX)
+}
+
+/// A count as a pixel multiplier (saturating).
+pub(crate) fn count(n: usize) -> i32 {
+    i32::try_from(n).unwrap_or(i32::MAX)
+}

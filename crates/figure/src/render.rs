@@ -15,7 +15,7 @@ use crate::font::FONT_FAMILY;
 use crate::geometry::{Bounds, format_tick};
 use crate::layout::{self, FigureLayout, PanelPlan};
 use crate::legend::{self, Arrangement, Sample};
-use crate::metrics::M;
+use crate::metrics::{M, px};
 use crate::placement::Rect;
 use crate::raster::{SUPERSAMPLING, render_png};
 use crate::{Figure, FigureError, Panel, Series, SeriesStyle};
@@ -482,9 +482,4 @@ fn text_style(size: u32) -> TextStyle<'static> {
 /// plotters' colour for a palette colour.
 fn rgb(color: crate::Color) -> RGBColor {
     RGBColor(color.r, color.g, color.b)
-}
-
-/// A pixel length as a coordinate.
-fn px(length: u32) -> i32 {
-    i32::try_from(length).unwrap_or(i32::MAX)
 }
