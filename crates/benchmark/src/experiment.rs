@@ -86,6 +86,31 @@ pub struct PaperComparison {
 }
 
 impl PaperComparison {
+    /// The comparison of `ours` with `paper`, without a note; `None` when there is no finite
+    /// value of ours (the trial did not run, or the metric does not exist).
+    pub fn new(
+        quantity: impl Into<String>,
+        model: impl Into<String>,
+        paper: f64,
+        ours: Option<f64>,
+    ) -> Option<Self> {
+        ours.filter(|v| v.is_finite()).map(|ours| Self {
+            quantity: quantity.into(),
+            model: model.into(),
+            paper,
+            ours,
+            note: String::new(),
+        })
+    }
+
+    /// The comparison with `note` saying why the two differ.
+    pub fn with_note(self, note: impl Into<String>) -> Self {
+        Self {
+            note: note.into(),
+            ..self
+        }
+    }
+
     /// `(ours − paper) / |paper|`; infinite for a paper value of zero.
     pub fn relative(&self) -> f64 {
         (self.ours - self.paper) / self.paper.abs()

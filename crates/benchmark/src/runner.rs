@@ -515,16 +515,8 @@ mod tests {
     use super::*;
 
     fn comparison(quantity: &str, paper: f64, ours: f64) -> (String, PaperComparison) {
-        (
-            "Impedance".to_string(),
-            PaperComparison {
-                quantity: quantity.to_string(),
-                model: "vexat".to_string(),
-                paper,
-                ours,
-                note: String::new(),
-            },
-        )
+        let c = PaperComparison::new(quantity, "vexat", paper, Some(ours)).unwrap();
+        ("Impedance".to_string(), c)
     }
 
     #[test]

@@ -10,7 +10,7 @@ use crate::metrics::{M, count, px};
 use crate::placement::{self, Boxes, Placement, Rect, Spacing};
 use crate::raster::SUPERSAMPLING;
 use crate::text::text_size;
-use crate::{Figure, FigureError, LINE_WIDTH_PX, MARKER_RADIUS_PX, Panel, SeriesStyle};
+use crate::{Figure, FigureError, LINE_WIDTH_PX, MARKER_RADIUS_PX, Panel};
 
 /// Most legend columns tried.
 const MAX_LEGEND_COLUMNS: usize = 3;
@@ -356,20 +356,15 @@ impl FigureLayout {
         let half_line = f64::from(LINE_WIDTH_PX) / 2.0;
         let mut found = Vec::new();
         for (p, (layout, panel)) in self.panels.iter().zip(&figure.panels).enumerate() {
-            for placed in &layout.boxes {
-                for (s, series) in panel.series.iter().enumerate() {
-                    let has_line = series.style != SeriesStyle::Markers;
-                    let has_markers = matches!(
-                        series.style,
-                        SeriesStyle::Markers | SeriesStyle::LineWithMarkers
-                    );
-                    let pixels: Vec<Option<(f64, f64)>> =
-                        series.points.iter().map(|&q| layout.pixel(q)).collect();
+            for (s, series) in panel.series.iter().enumerate() {
+                let pixels: Vec<Option<(f64, f64)>> =
+                    series.points.iter().map(|&q| layout.pixel(q)).collect();
+                for placed in &layout.boxes {
                     let covered = (0..series.points.len()).find(|&i| {
-                        let marker_hit = has_markers
+                        let marker_hit = series.style.has_markers()
                             && layout.in_ranges(series.points[i])
                             && pixels[i].is_some_and(|q| placed.rect.meets_segment(q, q, marker));
-                        let line_hit = has_line
+                        let line_hit = series.style.has_line()
                             && matches!(
                                 (pixels[i], pixels.get(i + 1).copied().flatten()),
                                 (Some(a), Some(b)) if placed.rect.meets_segment(a, b, half_line)

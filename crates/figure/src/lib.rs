@@ -112,6 +112,18 @@ pub enum SeriesStyle {
     LineWithMarkers,
 }
 
+impl SeriesStyle {
+    /// Whether the style draws a line (solid or dashed) through the points.
+    pub fn has_line(self) -> bool {
+        self != Self::Markers
+    }
+
+    /// Whether the style draws a marker at each point.
+    pub fn has_markers(self) -> bool {
+        matches!(self, Self::Markers | Self::LineWithMarkers)
+    }
+}
+
 /// One data series of a panel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {

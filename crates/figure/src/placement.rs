@@ -7,8 +7,8 @@
 //! a summed-area table of the grid answers "is this rectangle empty" in constant time, so
 //! every position of a box on a fine grid can be tried.
 
+use crate::Panel;
 use crate::geometry::Bounds;
-use crate::{Panel, SeriesStyle};
 
 /// Headroom added per attempt when the boxes do not fit, as a fraction of the span.
 const HEADROOM_STEP: f64 = 0.1;
@@ -131,39 +131,31 @@ fn place_with(
     spacing: Spacing,
 ) -> Option<Placement> {
     let mut taken: Vec<Rect> = Vec::new();
-    let free_of_all = |size: (i32, i32), taken: &[Rect]| {
-        let free = |r: Rect| {
-            let around = r.expanded(spacing.clearance);
-            grids.data.is_empty(around)
-                && grids.references.is_empty(around)
-                && !taken.iter().any(|t| t.intersects(around))
-        };
-        corner_spot(size, grids.size, spacing, free)
+    // Clear of the data and of the boxes already placed; of the reference lines too, except
+    // for a line's own label, which sits beside it.
+    let free = |r: Rect, taken: &[Rect], avoid_references: bool| {
+        let around = r.expanded(spacing.clearance);
+        grids.data.is_empty(around)
+            && (!avoid_references || grids.references.is_empty(around))
+            && !taken.iter().any(|t| t.intersects(around))
+    };
+    let mut in_a_corner = |size: (i32, i32)| {
+        let rect = corner_spot(size, grids.size, spacing, |r| free(r, &taken, true))?;
+        taken.push(rect);
+        Some(rect)
     };
     let legend = match legend {
-        Some((columns, size)) => {
-            let rect = free_of_all(size, &taken)?;
-            taken.push(rect);
-            Some((columns, rect))
-        }
+        Some((columns, size)) => Some((columns, in_a_corner(size)?)),
         None => None,
     };
     let annotations = match boxes.annotations {
-        Some(size) => {
-            let rect = free_of_all(size, &taken)?;
-            taken.push(rect);
-            Some(rect)
-        }
+        Some(size) => Some(in_a_corner(size)?),
         None => None,
     };
     let mut line_labels = Vec::new();
     for &(index, size) in &boxes.line_labels {
         let y = grids.pixel_y(bounds, panel.horizontal_lines[index].0);
-        let free = |r: Rect| {
-            let around = r.expanded(spacing.clearance);
-            grids.data.is_empty(around) && !taken.iter().any(|t| t.intersects(around))
-        };
-        let rect = line_spot(size, y, grids.size, spacing, free)?;
+        let rect = line_spot(size, y, grids.size, spacing, |r| free(r, &taken, false))?;
         taken.push(rect);
         line_labels.push((index, rect));
     }
@@ -232,14 +224,14 @@ fn line_spot(
     }
     let above = line_y - spacing.label_gap - size.1;
     let below = line_y + spacing.label_gap + 1;
+    let xs: Vec<i32> = positions(x_min, x_max, spacing.step).collect();
     [above, below]
         .into_iter()
         .filter(|&y| y >= 0 && y + size.1 <= plot.1)
         .find_map(|y| {
-            let mut xs: Vec<i32> = positions(x_min, x_max, spacing.step).collect();
-            xs.reverse();
-            xs.into_iter()
-                .map(|x| Rect::at(x, y, size))
+            xs.iter()
+                .rev()
+                .map(|&x| Rect::at(x, y, size))
                 .find(|&r| free(r))
         })
 }
@@ -265,7 +257,7 @@ impl Grids {
     fn of(panel: &Panel, bounds: Bounds, size: (i32, i32)) -> Self {
         let mut data = Grid::new(size);
         for series in &panel.series {
-            if series.style != SeriesStyle::Markers {
+            if series.style.has_line() {
                 for run in bounds.clipped_runs(&series.points) {
                     for pair in run.windows(2) {
                         data.mark_segment(
@@ -275,10 +267,7 @@ impl Grids {
                     }
                 }
             }
-            if matches!(
-                series.style,
-                SeriesStyle::Markers | SeriesStyle::LineWithMarkers
-            ) {
+            if series.style.has_markers() {
                 for p in bounds.inside(series) {
                     let (x, y) = pixel(bounds, size, p);
                     data.mark_segment((x, y), (x, y));
@@ -402,7 +391,7 @@ impl Occupancy {
 mod tests {
     use super::*;
     use crate::geometry::Axis;
-    use crate::{Color, Series};
+    use crate::{Color, Series, SeriesStyle};
 
     const SPACING: Spacing = Spacing {
         clearance: 4,

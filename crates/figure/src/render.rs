@@ -328,10 +328,7 @@ where
         }
         SeriesStyle::Markers => {}
     }
-    if matches!(
-        series.style,
-        SeriesStyle::Markers | SeriesStyle::LineWithMarkers
-    ) {
+    if series.style.has_markers() {
         let markers = bounds.inside(series).into_iter();
         chart
             .draw_series(markers.map(|p| Circle::new(p, M.marker_radius, color.filled())))
@@ -377,7 +374,7 @@ fn draw_sample<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
     let line = color.stroke_width(M.line_width);
     match sample {
         Sample::Series(style) => {
-            if style != SeriesStyle::Markers {
+            if style.has_line() {
                 let gap = if style == SeriesStyle::Dashed {
                     w / 4
                 } else {
@@ -389,7 +386,7 @@ fn draw_sample<DB: DrawingBackend<ErrorType = BitMapBackendError>>(
                         .map_err(FigureError::Backend)?;
                 }
             }
-            if matches!(style, SeriesStyle::Markers | SeriesStyle::LineWithMarkers) {
+            if style.has_markers() {
                 plot.draw(&Circle::new(
                     (x + w / 2, y),
                     M.marker_radius,

@@ -608,13 +608,9 @@ fn figures(results: &[RunResult], pulse_onsets: &[(String, f64)]) -> Vec<(String
                             let Metrics::Fall(f) = &r.metrics else {
                                 return None;
                             };
-                            let v = match what {
-                                "pelvis" => f.pelvis_impact_velocity_m_per_s,
-                                "head" => f.head_impact_velocity_m_per_s,
-                                _ => f.hand_impact_velocity_m_per_s,
-                            }?;
+                            let speed = impact_speed(f, what)?;
                             let x = controls.iter().position(|c| *c == r.control)?;
-                            Some((x as f64 + dodge, v.abs()))
+                            Some((x as f64 + dodge, speed))
                         })
                         .collect();
                     panel.series.push(Series::new(
@@ -671,6 +667,17 @@ fn fmt_option(v: Option<f64>, digits: usize) -> String {
 fn reflex_after_pulse_ms(r: &RunResult, pulse_onsets: &[(String, f64)]) -> Option<f64> {
     let onset = pulse_onsets.iter().find(|(s, _)| *s == r.scene)?.1;
     Some(1000.0 * (r.neck_reflex_onset_s? - onset))
+}
+
+/// The speed at first floor contact of `what` (`pelvis`, `head` or `hand`, the body parts of
+/// [`FALL_IMPACT_REFERENCES`]), m/s, if it touched.
+fn impact_speed(m: &FallMetrics, what: &str) -> Option<f64> {
+    match what {
+        "pelvis" => m.pelvis_impact_velocity_m_per_s,
+        "head" => m.head_impact_velocity_m_per_s,
+        _ => m.hand_impact_velocity_m_per_s,
+    }
+    .map(f64::abs)
 }
 
 /// The published references of the summary: (what, mean, standard deviation), m/s.
@@ -765,15 +772,7 @@ fn summary_section(
                 continue;
             }
             for (what, mean, sd) in FALL_IMPACT_REFERENCES {
-                let speeds: Vec<f64> = runs
-                    .iter()
-                    .filter_map(|m| match what {
-                        "pelvis" => m.pelvis_impact_velocity_m_per_s,
-                        "head" => m.head_impact_velocity_m_per_s,
-                        _ => m.hand_impact_velocity_m_per_s,
-                    })
-                    .map(f64::abs)
-                    .collect();
+                let speeds: Vec<f64> = runs.iter().filter_map(|m| impact_speed(m, what)).collect();
                 if speeds.is_empty() {
                     continue;
                 }

@@ -7,18 +7,11 @@
 //! debug build; `scripts/test-complete.sh` runs this file with `--release`.
 #![cfg(not(debug_assertions))]
 
+#[path = "support/png.rs"]
+mod png;
 mod support;
+use png::assert_png;
 use support::musclebench;
-
-/// Asserts that `path` holds a PNG file.
-fn assert_png(path: &std::path::Path) {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(
-        bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
-        "{} is a PNG",
-        path.display()
-    );
-}
 
 #[test]
 fn every_figure_of_the_full_benchmark_is_drawn() {

@@ -40,8 +40,13 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
+#[path = "support/png.rs"]
+mod png;
 #[path = "support/process.rs"]
 mod process;
+
+use benchmark::trial::workspace_root;
+use png::assert_png;
 
 /// The number of fenced `sh` blocks naming `musclebench` in the README when this test was
 /// written (`run`, `simulate`, `scene`, `moment-arms`, `human`): fewer means one was lost.
@@ -102,12 +107,6 @@ fn small_inputs(subcommand: &str) -> Result<&'static [Arg], String> {
 /// Whether `--record` takes a file (`scene`) rather than being a switch (`run`, `human`).
 fn record_takes_file(subcommand: &str) -> bool {
     subcommand == "scene"
-}
-
-/// The workspace root, where the README's relative paths start.
-fn workspace_root() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    root.canonicalize().unwrap_or(root)
 }
 
 /// The text of every fenced ```` ```sh ```` block of `markdown`, in order.
@@ -401,16 +400,6 @@ fn read(path: &Path) -> String {
 /// The JSON of `path`.
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&read(path)).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-/// Asserts that `path` is a PNG.
-fn assert_png(path: &Path) {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(
-        bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
-        "{} is not a PNG",
-        path.display()
-    );
 }
 
 /// Asserts that `path` is a CSV whose header starts with `columns` and that has more than one

@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+#[path = "support/png.rs"]
+mod png;
 #[path = "support/report_text.rs"]
 mod report_text;
 mod support;
@@ -77,8 +79,7 @@ fn the_smoke_run_writes_summary_report_figures_and_trial_csvs() {
         "impedance/fig8_1p6mm_90hz.png",
         "impedance/fig9_stiffness_damping.png",
     ] {
-        let bytes = std::fs::read(dir.path().join("one").join(figure)).unwrap();
-        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{figure} is not a PNG");
+        png::assert_png(&dir.path().join("one").join(figure));
     }
     let csv = std::fs::read_to_string(dir.path().join("one/force_length/vexat/passive_ramp.csv"))
         .unwrap();

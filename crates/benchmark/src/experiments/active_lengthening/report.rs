@@ -374,15 +374,7 @@ fn length_or_never(length: f64) -> String {
 pub fn paper_comparisons(input: &ReportInput<'_>) -> Vec<PaperComparison> {
     let mut comparisons = Vec::new();
     let mut push = |quantity: String, model: &str, paper: f64, ours: Option<f64>| {
-        if let Some(ours) = ours.filter(|v| v.is_finite()) {
-            comparisons.push(PaperComparison {
-                quantity,
-                model: model.to_string(),
-                paper,
-                ours,
-                note: String::new(),
-            });
-        }
+        comparisons.extend(PaperComparison::new(quantity, model, paper, ours));
     };
     for (s_i, speed) in Speed::ALL.iter().enumerate() {
         let Some(e) = input.experimental.map(|exp| &exp[s_i]) else {

@@ -144,16 +144,9 @@ const SUBMAX_LEVEL_NOTE: &str = "the level is Joyce & Rack's force ratio 0.2156,
 /// VEXAT's CE length at `l_R*`.
 pub fn paper_comparisons(inputs: &ReportInputs<'_>) -> Vec<PaperComparison> {
     let mut comparisons = Vec::new();
-    let mut push = |quantity: &str, model: &str, paper: Option<f64>, ours: Option<f64>, note| {
-        if let (Some(paper), Some(ours)) = (paper, ours.filter(|v| v.is_finite())) {
-            comparisons.push(PaperComparison {
-                quantity: quantity.to_string(),
-                model: model.to_string(),
-                paper,
-                ours,
-                note: String::from(note),
-            });
-        }
+    let mut push = |quantity: &str, model: &str, paper: Option<f64>, ours, note: &str| {
+        let comparison = paper.and_then(|paper| PaperComparison::new(quantity, model, paper, ours));
+        comparisons.extend(comparison.map(|c| c.with_note(note)));
     };
     for model in inputs.models {
         let name = model.model.name();

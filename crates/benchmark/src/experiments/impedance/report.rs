@@ -312,22 +312,19 @@ pub fn paper_comparisons(models: &[ModelAnalysis]) -> Vec<PaperComparison> {
             let ours = models
                 .iter()
                 .find(|m| m.model == *name)
-                .and_then(|m| (number.ours)(m))
-                .filter(|v| v.is_finite());
-            if let Some(ours) = ours {
-                let unit = match number.unit {
-                    Unit::Percent => " (fraction)".to_string(),
-                    Unit::Hertz => " (Hz)".to_string(),
-                    Unit::Plain(unit, _) => format!(" ({unit})"),
-                };
-                comparisons.push(PaperComparison {
-                    quantity: format!("{}{unit}", number.quantity),
-                    model: (*name).to_string(),
-                    paper: number.paper[paper_index],
-                    ours,
-                    note: String::new(),
-                });
-            }
+                .and_then(|m| (number.ours)(m));
+            let unit = match number.unit {
+                Unit::Percent => " (fraction)".to_string(),
+                Unit::Hertz => " (Hz)".to_string(),
+                Unit::Plain(unit, _) => format!(" ({unit})"),
+            };
+            let quantity = format!("{}{unit}", number.quantity);
+            comparisons.extend(PaperComparison::new(
+                quantity,
+                *name,
+                number.paper[paper_index],
+                ours,
+            ));
         }
     }
     comparisons
